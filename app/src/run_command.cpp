@@ -22,7 +22,10 @@ void RunCommand(const RunCommandOptions& o) {
   for (const Fault& f : world.faults) {
     std::cerr << "marssim: fault: vehicle '" << f.vehicle << "' at t = " << f.t_s << " s " << f.what << "\n";
   }
-  RunScene(world, RunOptions{o.out, o.progress});
+  RunOptions run;
+  run.out_dir = o.out;
+  run.progress = o.progress;
+  RunScene(world, run);
   std::cout << "wrote " << o.out << " (scene " << config.name << ", seed " << config.seed << ")\n";
 }
 

@@ -1,13 +1,65 @@
 #pragma once
+#include <Eigen/Core>
+
+#include <functional>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "marssim/app/world.hpp"
+#include "marssim/core/time.hpp"
+#include "marssim/estimation/occupancy_mapper.hpp"
 
 namespace marssim::app {
+
+/// The latest scan of one laser: where it was taken and the points it saw (N).
+struct LatestScan {
+  core::Time t_first = -1;  // -1: no scan yet
+  Eigen::Vector3d origin_N = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> points_N;
+};
+
+/// The mutable state of one run of a world (MuJoCo's mjData; the World is its
+/// mjModel): the scans simulated so far, each vehicle's cloud and map, and the
+/// merged map. It advances in time so that viewers and frame writers can look
+/// at it between steps; how far it is stepped at a time does not change any output.
+class Simulation {
+ public:
+  /// `out_dir` empty: nothing is written (a viewer); otherwise the sensor streams
+  /// are written as scans are simulated and WriteOutputs() writes the rest.
+  Simulation(const World& world, const std::string& out_dir, bool progress);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Simulates every scan that starts before `t` (clamped to the scene's end).
+  void AdvanceTo(core::Time t);
+  core::Time time() const;
+  core::Time end() const;
+  double wall_s() const;  // since construction
+
+  const World& world() const;
+  const std::vector<Eigen::Vector3d>& cloud_N(std::size_t vehicle) const;
+  /// [vehicle][laser]
+  const std::vector<std::vector<LatestScan>>& latest_scans() const;
+  /// The merged map with its inner nodes up to date.
+  const estimation::OccupancyMapper& merged_map();
+
+  /// Clouds, maps, trajectories, truth and summary.json (docs/outputs.md);
+  /// advances to the end first.
+  void WriteOutputs();
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
 
 struct RunOptions {
   std::string out_dir;
   bool progress = true;  // a progress line on stderr when it is a terminal
+  /// Called at each of `frame_times` (ascending, within the scene) with the state then.
+  std::vector<core::Time> frame_times;
+  std::function<void(Simulation&)> on_frame;
 };
 
 /// Runs a world headless and writes every output of docs/outputs.md under

@@ -1,0 +1,50 @@
+#pragma once
+// Scans of a run: which ones to simulate, simulating one, and writing the
+// laser and turret streams. Private to the runner.
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "marssim/app/outputs.hpp"
+#include "marssim/app/world.hpp"
+#include "marssim/comm/laser_scan.hpp"
+
+namespace marssim::app {
+
+struct ScanJob {
+  std::size_t vehicle, laser;
+  std::uint64_t index;
+  core::Time t_first;
+};
+
+/// What one scan gives the evaluators and the map: points from the vehicle's
+/// view (its pose belief — truth for now — and its encoder), plus the truth normals.
+struct ScanOutput {
+  comm::LaserScan scan;      // as the vehicle receives it: readout-unit stamps
+  comm::TurretSync sync;     // the turret encoder at the scan's sync pulse
+  std::vector<Eigen::Vector3d> points_N;
+  std::vector<Eigen::Vector3f> normals_N;
+  std::vector<std::uint32_t> surfaces;
+  Eigen::Vector3d origin_N = Eigen::Vector3d::Zero();
+};
+
+/// Every scan of every laser that ends within the scene, in order of start time.
+std::vector<ScanJob> PlanScans(const World& w);
+/// One scan, each beam at its firing time; deterministic in (seed, vehicle, laser, index).
+ScanOutput SimulateScan(const World& w, const ScanJob& job);
+
+/// The laser and turret streams of every vehicle, written scan by scan
+/// (docs/outputs.md: OUT/sensors/<vehicle>/laser_<laser>.csv and turret.csv).
+class ScanStreams {
+ public:
+  ScanStreams(const World& w, const std::filesystem::path& out);
+  void Write(const World& w, const ScanJob& job, const ScanOutput& r);
+
+ private:
+  std::vector<std::vector<OutputFile>> laser_files_;
+  std::vector<OutputFile> turret_files_;
+};
+
+}  // namespace marssim::app

@@ -1,10 +1,33 @@
 # The composition root: scene loading, world building, the runner, evaluators,
-# writers and commands live in a library so tests can call them directly.
+# writers and commands live in libraries so tests can call them directly.
+#   marssim_render     the OSG scene graph (render/): layers, cameras, terrain LOD, models; no GL context
+#   marssim_app        scenes, worlds, the simulation and its outputs, and its scene graph adapter
+#   marssim_offscreen  OSMesa frames: the off-screen renderer, frame writer, render and run commands
+#   marssim            the command line (links OSMesa, so its GL calls go to Mesa's off-screen rasteriser)
+#   marssim-view       the window (GLX through libglvnd); `marssim view` runs it. One process cannot
+#                      have both: OSMesa and libGL export the same GL entry points.
+marssim_module(render
+  SOURCES render/src/layers.cpp render/src/camera.cpp render/src/frame_spec.cpp render/src/terrain_node.cpp
+          render/src/vehicle_models.cpp render/src/scene_graph.cpp
+  DEPENDS marssim::core marssim::terrain marssim_osg)
+target_include_directories(marssim_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/render/include)
+
 marssim_module(app
   SOURCES src/scene_config.cpp src/world.cpp src/runner.cpp src/scans.cpp src/evaluation.cpp src/outputs.cpp
-          src/terrain_commands.cpp src/scan_command.cpp src/bench_command.cpp src/run_command.cpp src/sensor_commands.cpp src/sensor_streams.cpp
+          src/simulation_scene.cpp src/terrain_commands.cpp src/scan_command.cpp src/bench_command.cpp
+          src/sensor_commands.cpp src/sensor_streams.cpp
   DEPENDS marssim::core marssim::comm marssim::terrain marssim::sensors marssim::vehicles
-          marssim::estimation nanoflann::nanoflann nlohmann_json::nlohmann_json)
+          marssim::estimation marssim::render nanoflann::nanoflann nlohmann_json::nlohmann_json)
+
+# OSMesa first: its GL symbols must be found before libGL's (glvnd) at run time.
+marssim_module(offscreen
+  SOURCES render/src/offscreen_renderer.cpp render/src/frame_writer.cpp render/src/render_command.cpp
+          render/src/run_views.cpp render/src/run_command.cpp render/src/bench_render.cpp
+  DEPENDS PkgConfig::OSMESA marssim::app marssim::render)
+target_include_directories(marssim_offscreen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/render/include)
 
 add_executable(marssim src/main.cpp)
-target_link_libraries(marssim PRIVATE marssim::app CLI11::CLI11)
+target_link_libraries(marssim PRIVATE PkgConfig::OSMESA marssim::offscreen CLI11::CLI11)
+
+add_executable(marssim-view render/src/view_main.cpp)
+target_link_libraries(marssim-view PRIVATE marssim::app CLI11::CLI11)

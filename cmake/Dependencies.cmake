@@ -18,3 +18,11 @@ endif()
 add_library(marssim_octomap INTERFACE)
 target_include_directories(marssim_octomap SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(marssim_octomap INTERFACE ${OCTOMAP_LIBRARIES})
+
+# Rendering: OpenSceneGraph for the scene graph and the window; OSMesa (Mesa's
+# llvmpipe) for frames with no display and no GPU.
+find_package(OpenSceneGraph 3.6 REQUIRED COMPONENTS osgViewer osgGA osgText osgDB osgUtil)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+add_library(marssim_osg INTERFACE)
+target_include_directories(marssim_osg SYSTEM INTERFACE ${OPENSCENEGRAPH_INCLUDE_DIRS})
+target_link_libraries(marssim_osg INTERFACE ${OPENSCENEGRAPH_LIBRARIES})

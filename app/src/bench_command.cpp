@@ -23,22 +23,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-terrain::HeightGrid BenchTerrain(const BenchRaycastOptions& o) {
-  if (!o.dem.empty()) return terrain::LoadDem(o.dem);
-  terrain::TerrainGeneration c;
-  c.size_x_m = c.size_y_m = o.size - 1;  // 1 m posts
-  c.resolution_m = 1.0;
-  c.west_m = 4598800.0;
-  c.south_m = 1089500.0;
-  c.base_elevation_m = -2600.0;
-  c.detail.crater_density_per_km2 = 50.0;
-  c.detail.crater_max_diameter_m = 200.0;
-  c.detail.rock_area_fraction = 0.0;
-  c.detail.roughness_rms_m = 0.5;
-  c.detail.roughness_max_wavelength_m = 500.0;
-  return terrain::GenerateTerrain(c);
-}
-
 /// Laser poses spread over the DEM: 1.5–3 m above ground, random heading,
 /// scan plane tilted 10–40° down so most beams meet the ground within 30 m.
 Eigen::Isometry3d RandomLaserPose(const terrain::HeightGrid& grid, const core::MapFrame& frame,
@@ -59,13 +43,27 @@ Eigen::Isometry3d RandomLaserPose(const terrain::HeightGrid& grid, const core::M
 
 }  // namespace
 
+terrain::HeightGrid BenchTerrain(const std::string& dem, int size) {
+  if (!dem.empty()) return terrain::LoadDem(dem);
+  if (size < 64 || size > 16384) throw core::InputError("--size must be in [64, 16384], got " + std::to_string(size));
+  terrain::TerrainGeneration c;
+  c.size_x_m = c.size_y_m = size - 1;  // 1 m posts
+  c.resolution_m = 1.0;
+  c.west_m = 4598800.0;
+  c.south_m = 1089500.0;
+  c.base_elevation_m = -2600.0;
+  c.detail.crater_density_per_km2 = 50.0;
+  c.detail.crater_max_diameter_m = 200.0;
+  c.detail.rock_area_fraction = 0.0;
+  c.detail.roughness_rms_m = 0.5;
+  c.detail.roughness_max_wavelength_m = 500.0;
+  return terrain::GenerateTerrain(c);
+}
+
 void BenchRaycast(const BenchRaycastOptions& o) {
   if (o.rays <= 0) throw core::InputError("--rays must be positive, got " + std::to_string(o.rays));
-  if (o.dem.empty() && (o.size < 64 || o.size > 16384)) {
-    throw core::InputError("--size must be in [64, 16384], got " + std::to_string(o.size));
-  }
   auto t = Clock::now();
-  const terrain::HeightGrid grid = BenchTerrain(o);
+  const terrain::HeightGrid grid = BenchTerrain(o.dem, o.size);
   const double terrain_s = Since(t);
   const core::MapFrame frame = FrameForGrid(grid);
   t = Clock::now();

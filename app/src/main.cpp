@@ -2,10 +2,17 @@
 // "marssim: error: ..." and exits 2; usage errors exit with CLI11's code.
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <vector>
 
 #include "marssim/app/commands.hpp"
 #include "marssim/core/error.hpp"
+#include "marssim/render/commands.hpp"
 
 namespace {
 
@@ -24,6 +31,8 @@ struct Cli {
   std::string allan_file;
   BaroOptions baro;
   std::string baro_errors = "on";
+  marssim::render::RenderOptions render;
+  marssim::render::BenchRenderOptions bench_render;
 };
 
 void AddImu(CLI::App& app, Cli& cli) {
@@ -105,11 +114,46 @@ void AddBench(CLI::App& app, Cli& cli) {
   p->add_option("--seconds", cli.bench_physics.seconds, "Simulated seconds");
   p->add_option("--rate", cli.bench_physics.rate_hz, "Physics rate [Hz]");
   p->callback([&] { BenchPhysics(cli.bench_physics); });
+  auto* g = b->add_subcommand("render", "Off-screen frame times of a large DEM with Mesa's software renderer");
+  auto* gdem = g->add_option("--dem", cli.bench_render.dem, "DEM file (default: a generated one)");
+  g->add_option("--size", cli.bench_render.size, "Posts per side of the generated DEM")->excludes(gdem);
+  g->add_option("--frame", cli.bench_render.frame, "Frame size WxH in pixels");
+  g->add_option("--frames", cli.bench_render.frames, "Warm frames per camera");
+  g->callback([&] { marssim::render::BenchRender(cli.bench_render); });
+}
+
+void AddRender(CLI::App& app, Cli& cli) {
+  auto* c = app.add_subcommand("render", "Draw PNG frames off-screen (no display, no GPU): of a scene as it runs, or of a finished run");
+  c->add_option("scene", cli.render.scene, "Scene file (docs/scene-format.md)");
+  c->add_option("--run", cli.render.run_dir, "Output folder of a finished 'marssim run': writes side.png, top.png, octomap.png");
+  c->add_option("--out", cli.render.out, "Folder for the PNGs (created)")->required();
+  c->add_option("--at", cli.render.at, "Sim times of the frames, T[,T...] seconds (default: the scene's end)");
+  c->add_option("--every", cli.render.every_s, "A frame every S sim seconds from 0");
+  c->add_option("--camera", cli.render.camera, "orbit (default), top, side, follow:VEHICLE or E,N,U:E,N,U (eye:target, map metres)");
+  c->add_option("--size", cli.render.size, "Frame size WxH in pixels (default 1280x720)");
+  c->add_option("--layers", cli.render.layers, "Comma-separated layers (default all): terrain,meshes,vehicles,beams,clouds,octomap,trajectories,hud");
+  c->add_flag("!--no-progress", cli.render.progress, "No progress line on the terminal");
+  c->callback([&] { marssim::render::RenderCommand(cli.render); });
+}
+
+/// `marssim view ...` is the marssim-view program beside this one (it needs GLX;
+/// this process draws through OSMesa).
+[[noreturn]] void ExecViewer(int argc, char** argv) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::string viewer = (ec ? std::filesystem::path(argv[0]).parent_path() : self.parent_path()) / "marssim-view";
+  std::vector<char*> args{const_cast<char*>(viewer.c_str())};
+  for (int k = 2; k < argc; ++k) args.push_back(argv[k]);
+  args.push_back(nullptr);
+  execv(viewer.c_str(), args.data());
+  std::cerr << "marssim: error: cannot run " << viewer << " (" << std::strerror(errno) << ")\n";
+  std::exit(1);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::strcmp(argv[1], "view") == 0) ExecViewer(argc, argv);
   CLI::App app{"marssim: physics-based simulator of a Mars rover swarm and its on-board navigation and mapping"};
   app.require_subcommand(1);
   Cli cli;
@@ -119,6 +163,9 @@ int main(int argc, char** argv) {
   AddBench(app, cli);
   AddImu(app, cli);
   AddBaro(app, cli);
+  AddRender(app, cli);
+  app.add_subcommand("view", "Watch and steer a scene in a window (marssim view SCENE --help for its options)")
+      ->allow_extras();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

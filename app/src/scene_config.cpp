@@ -1,6 +1,7 @@
 #include "marssim/app/scene_config.hpp"
 
 #include <filesystem>
+#include <functional>
 
 #include "marssim/core/error.hpp"
 #include "marssim/core/rotation.hpp"
@@ -227,6 +228,28 @@ VehicleConfig LoadVehicle(const YamlReader& r) {
   return v;
 }
 
+render::FrameSpec LoadFrames(const YamlReader& r, double duration_s) {
+  render::FrameSpec f;
+  f.at_s = r.Reals("at_s", {}, 0.0, duration_s);
+  f.every_s = r.Real("every_s", 0.0, 0.0, duration_s);
+  if (!f.at_s.empty() && f.every_s > 0.0) r.Fail("", "give at_s or every_s, not both");
+  // The camera, size and layers have the syntax of the render command's options.
+  auto parse = [&](const std::string& key, const std::function<void(const std::string&)>& apply) {
+    if (!r.Has(key)) return;
+    const std::string text = r.Text(key);
+    try {
+      apply(text);
+    } catch (const core::InputError& e) {
+      r.Fail(key, e.what());
+    }
+  };
+  parse("camera", [&](const std::string& t) { f.camera = render::CameraSpec::Parse(t); });
+  parse("size", [&](const std::string& t) { render::ParseFrameSize(t, &f.width, &f.height); });
+  parse("layers", [&](const std::string& t) { f.layers = render::LayerSet::Parse(t); });
+  r.Finish();
+  return f;
+}
+
 }  // namespace
 
 SceneConfig LoadScene(const std::string& path) {
@@ -256,6 +279,7 @@ SceneConfig LoadScene(const std::string& path) {
     s.evaluation.overlap_min_neighbours = static_cast<int>(e.Integer("overlap_min_neighbours", 6, 3, 100));
     e.Finish();
   }
+  if (r.Has("frames")) s.frames = LoadFrames(r.Map("frames"), s.duration_s);
   r.Finish();
   std::vector<std::string> names;
   for (const auto& v : s.vehicles) {

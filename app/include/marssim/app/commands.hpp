@@ -3,6 +3,8 @@
 #include <optional>
 #include <string>
 
+#include "marssim/terrain/height_grid.hpp"
+
 namespace marssim::app {
 
 /// `marssim terrain info FILE`: one JSON object on stdout.
@@ -26,6 +28,9 @@ struct ScanOptions {
 };
 /// `marssim scan`: one UTM-30LX scan from a pose in map coordinates.
 void ScanProbe(const ScanOptions& options);
+
+/// The benchmarks' terrain: `dem` if given, else a generated size × size Mars DEM at 1 m posts.
+terrain::HeightGrid BenchTerrain(const std::string& dem, int size);
 
 struct BenchRaycastOptions {
   std::string dem;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "marssim/estimation/occupancy_mapper.hpp"
+#include "marssim/render/frame_spec.hpp"
 #include "marssim/sensors/utm30lx.hpp"
 #include "marssim/terrain/procedural.hpp"
 
@@ -120,6 +121,7 @@ struct SceneConfig {
   std::vector<VehicleConfig> vehicles;
   estimation::OccupancyMapConfig mapping;
   EvaluationConfig evaluation;
+  std::optional<render::FrameSpec> frames;  // PNG frames written to OUT/frames/ during `marssim run`
 };
 
 /// Loads and validates a scene file; any problem is an InputError naming the

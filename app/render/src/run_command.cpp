@@ -1,14 +1,18 @@
 #include <chrono>
+#include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "marssim/app/commands.hpp"
 #include "marssim/app/outputs.hpp"
 #include "marssim/app/runner.hpp"
 #include "marssim/app/scene_config.hpp"
 #include "marssim/app/world.hpp"
+#include "marssim/render/frame_writer.hpp"
 
 namespace marssim::app {
 
+// Defined with the off-screen renderer: a scene's `frames` key draws PNGs into OUT/frames/ as it runs.
 void RunCommand(const RunCommandOptions& o) {
   SceneConfig config = LoadScene(o.scene);
   if (o.seed) config.seed = *o.seed;
@@ -25,8 +29,16 @@ void RunCommand(const RunCommandOptions& o) {
   RunOptions run;
   run.out_dir = o.out;
   run.progress = o.progress;
+  std::unique_ptr<render::FrameWriter> frames;
+  if (config.frames) {
+    run.frame_times = render::FrameTimes(*config.frames, config.duration_s);
+    frames = std::make_unique<render::FrameWriter>(world, *config.frames, (std::filesystem::path(o.out) / "frames").string());
+    run.on_frame = [&](Simulation& sim) { frames->Write(sim); };
+  }
   RunScene(world, run);
-  std::cout << "wrote " << o.out << " (scene " << config.name << ", seed " << config.seed << ")\n";
+  std::cout << "wrote " << o.out << " (scene " << config.name << ", seed " << config.seed;
+  if (frames) std::cout << ", " << frames->frames_written() << " frames";
+  std::cout << ")\n";
 }
 
 }  // namespace marssim::app

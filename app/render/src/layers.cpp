@@ -1,0 +1,48 @@
+#include "marssim/render/layers.hpp"
+
+#include <sstream>
+
+#include "marssim/core/error.hpp"
+
+namespace marssim::render {
+
+LayerSet LayerSet::All() {
+  LayerSet s;
+  s.bits_.set();
+  return s;
+}
+
+LayerSet LayerSet::Parse(const std::string& list) {
+  LayerSet s;
+  std::stringstream in(list);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    bool known = false;
+    for (std::size_t k = 0; k < kLayerCount; ++k) {
+      if (name == kLayerNames[k]) {
+        s.bits_.set(k);
+        known = true;
+      }
+    }
+    if (!known) {
+      std::string names;
+      for (const char* n : kLayerNames) names += std::string(names.empty() ? "" : ", ") + n;
+      throw core::InputError("unknown layer '" + name + "' in '" + list + "' (expected a comma-separated list of " +
+                             names + ")");
+    }
+  }
+  if (s.bits_.none()) throw core::InputError("empty layer list '" + list + "'");
+  return s;
+}
+
+std::string LayerSet::ToString() const {
+  std::string out;
+  for (std::size_t k = 0; k < kLayerCount; ++k) {
+    if (bits_.test(k)) out += std::string(out.empty() ? "" : ",") + kLayerNames[k];
+  }
+  return out;
+}
+
+const char* LayerName(Layer l) { return kLayerNames[static_cast<std::size_t>(l)]; }
+
+}  // namespace marssim::render

@@ -1,0 +1,77 @@
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "marssim/app/outputs.hpp"
+#include "marssim/app/runner.hpp"
+#include "marssim/app/scene_config.hpp"
+#include "marssim/app/world.hpp"
+#include "marssim/core/error.hpp"
+#include "marssim/render/commands.hpp"
+#include "marssim/render/frame_writer.hpp"
+
+namespace marssim::render {
+namespace {
+
+std::vector<double> ParseTimes(const std::string& text) {
+  std::vector<double> times;
+  std::stringstream in(text);
+  std::string field;
+  while (std::getline(in, field, ',')) {
+    std::size_t used = 0;
+    double t = 0;
+    try {
+      t = std::stod(field, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != field.size()) {
+      throw core::InputError("--at '" + text + "': '" + field + "' is not a time in seconds (expected T[,T...])");
+    }
+    times.push_back(t);
+  }
+  if (times.empty()) throw core::InputError("--at is empty (expected T[,T...] in seconds)");
+  return times;
+}
+
+}  // namespace
+
+void RenderCommand(const RenderOptions& o) {
+  int width = 0, height = 0;
+  ParseFrameSize(o.size, &width, &height);
+  if (o.scene.empty() == o.run_dir.empty()) {
+    throw core::InputError("render: give a scene file or --run RUN_DIR, not both and not neither");
+  }
+  if (!o.run_dir.empty()) {
+    if (!o.at.empty() || o.every_s != 0.0 || !o.camera.empty()) {
+      throw core::InputError("render --run draws the fixed side, top and octomap views: --at, --every and --camera are for a scene");
+    }
+    RenderRunViews(o.run_dir, o.out, width, height, o.layers);
+    return;
+  }
+  FrameSpec spec;
+  spec.width = width;
+  spec.height = height;
+  if (!o.at.empty()) spec.at_s = ParseTimes(o.at);
+  spec.every_s = o.every_s;
+  if (!o.camera.empty()) spec.camera = CameraSpec::Parse(o.camera);
+  if (!o.layers.empty()) spec.layers = LayerSet::Parse(o.layers);
+
+  const app::SceneConfig config = app::LoadScene(o.scene);
+  const std::vector<core::Time> times = FrameTimes(spec, config.duration_s);  // before the costly world build
+  const app::World world = app::BuildWorld(config);
+  for (const app::Fault& f : world.faults) {
+    std::cerr << "marssim: fault: vehicle '" << f.vehicle << "' at t = " << f.t_s << " s " << f.what << "\n";
+  }
+  FrameWriter frames(world, spec, o.out);
+  app::Simulation sim(world, "", o.progress);
+  for (const core::Time t : times) {
+    sim.AdvanceTo(t);
+    frames.Write(sim);
+  }
+  app::ProgressLine(o.progress).Done();
+  std::printf("wrote %d frame(s) to %s (%.2f s drawing)\n", frames.frames_written(), o.out.c_str(),
+              frames.render_wall_s());
+}
+
+}  // namespace marssim::render

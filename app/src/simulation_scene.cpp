@@ -1,0 +1,151 @@
+#include "marssim/app/simulation_scene.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "marssim/app/outputs.hpp"
+#include "marssim/core/error.hpp"
+
+namespace marssim::app {
+namespace {
+
+constexpr core::Time kPathStep = core::kNanosecondsPerSecond / 10;  // truth paths drawn at 10 Hz
+constexpr core::Time kBeamPersistence = core::kNanosecondsPerSecond / 10;  // a scan's beams stay this long
+
+Eigen::Isometry3d ToW(const Eigen::Isometry3d& X_NF) {
+  Eigen::Isometry3d X_WF = Eigen::Isometry3d::Identity();
+  X_WF.linear() = core::MapFrame::R_NM().transpose() * X_NF.linear();
+  X_WF.translation() = core::MapFrame::NavToLocalEnu(X_NF.translation());
+  return X_WF;
+}
+
+Eigen::Vector3f PointW(const Eigen::Vector3d& p_N) { return core::MapFrame::NavToLocalEnu(p_N).cast<float>(); }
+
+std::vector<std::string> Kinds(const World& w) {
+  std::vector<std::string> kinds;
+  for (const VehicleInstance& v : w.vehicles) kinds.push_back(v.kind);
+  return kinds;
+}
+
+}  // namespace
+
+Eigen::Isometry3d BodyPoseW(const VehicleInstance& v, core::Time t) {
+  // B is forward-right-down; the models are forward-left-up (a half turn about x).
+  Eigen::Isometry3d X_BF = Eigen::Isometry3d::Identity();
+  X_BF.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  return ToW(v.truth.X_NB(t) * X_BF);
+}
+
+SimulationScene::SimulationScene(const World& w)
+    : world_(w), graph_(w.grid.get(), w.frame.origin_M(), w.meshes_M, Kinds(w)), cloud_sent_(w.vehicles.size(), 0),
+      paths_W_(w.vehicles.size()) {
+  // The camera frames the meshes and everywhere the vehicles go; a scene of
+  // neither frames the whole terrain.
+  Eigen::AlignedBox3d box;
+  if (!w.meshes_M.empty()) {
+    Eigen::Vector3d lo, hi;
+    graph_.GetStaticBounds(&lo, &hi);
+    box.extend(lo);
+    box.extend(hi);
+  }
+  const core::Time end = core::FromSeconds(w.config.duration_s);
+  for (const VehicleInstance& v : w.vehicles) {
+    for (core::Time t = 0; t <= end; t += kPathStep) box.extend(BodyPoseW(v, t).translation());
+  }
+  if (box.isEmpty() || box.sizes().maxCoeff() < 1.0) {
+    Eigen::Vector3d lo, hi;
+    graph_.GetStaticBounds(&lo, &hi);
+    box.extend(lo);
+    box.extend(hi);
+  }
+  focus_min_W_ = box.min() - Eigen::Vector3d::Constant(1.0);
+  focus_max_W_ = box.max() + Eigen::Vector3d::Constant(1.0);
+}
+
+void SimulationScene::Update(Simulation& sim, double voxel_period_s) {
+  const core::Time t = sim.time();
+  std::vector<render::VehiclePose> poses;
+  std::vector<render::BeamFan> fans;
+  for (std::size_t v = 0; v < world_.vehicles.size(); ++v) {
+    const VehicleInstance& vi = world_.vehicles[v];
+    render::VehiclePose pose;
+    pose.X_WB = BodyPoseW(vi, t);
+    for (const LaserInstance& l : vi.lasers) pose.X_WL.push_back(ToW(vi.truth.X_NB(t) * l.mount.X_BL(t)));
+    poses.push_back(pose);
+    for (const LatestScan& s : sim.latest_scans()[v]) {
+      if (s.t_first < 0 || t - s.t_first > kBeamPersistence) continue;
+      render::BeamFan fan{PointW(s.origin_N), {}};
+      for (const auto& p : s.points_N) fan.ends_W.push_back(PointW(p));
+      fans.push_back(std::move(fan));
+    }
+    const std::vector<Eigen::Vector3d>& cloud = sim.cloud_N(v);
+    if (cloud.size() > cloud_sent_[v]) {
+      std::vector<Eigen::Vector3f> fresh;
+      fresh.reserve(cloud.size() - cloud_sent_[v]);
+      for (std::size_t k = cloud_sent_[v]; k < cloud.size(); ++k) fresh.push_back(PointW(cloud[k]));
+      graph_.AppendCloud(v, fresh, {KindColour(vi.kind)});
+      cloud_sent_[v] = cloud.size();
+    }
+  }
+  graph_.SetVehiclePoses(poses);
+  graph_.SetBeams(fans);
+
+  for (core::Time s = path_until_ + kPathStep; s <= t; s += kPathStep) {
+    for (std::size_t v = 0; v < world_.vehicles.size(); ++v) {
+      paths_W_[v].push_back(BodyPoseW(world_.vehicles[v], s).translation().cast<float>());
+    }
+    path_until_ = s;
+  }
+  std::vector<std::vector<Eigen::Vector3f>> paths = paths_W_;
+  for (std::size_t v = 0; v < world_.vehicles.size(); ++v) {
+    paths[v].push_back(poses[v].X_WB.translation().cast<float>());
+  }
+  graph_.SetTrajectories(paths);
+
+  const double t_s = core::ToSeconds(t);
+  if (graph_.layers().has(render::Layer::kOctomap) && t_s - voxels_at_s_ >= voxel_period_s) {
+    const octomap::OcTree& tree = sim.merged_map().tree();
+    std::vector<render::Voxel> voxels;
+    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+      if (!tree.isNodeOccupied(*it)) continue;
+      const octomap::point3d c = it.getCoordinate();
+      voxels.push_back({Eigen::Vector3f(c.x(), c.y(), c.z()), static_cast<float>(it.getSize())});
+    }
+    graph_.SetVoxels(voxels);
+    voxels_at_s_ = t_s;
+  }
+}
+
+std::string SimulationScene::HudText(const Simulation& sim) const {
+  char text[256];
+  const double t = core::ToSeconds(sim.time());
+  std::snprintf(text, sizeof text, "%s   t = %.2f / %.0f s   real-time factor %.2f", world_.config.name.c_str(), t,
+                world_.config.duration_s, t / std::max(1e-9, sim.wall_s()));
+  return text;
+}
+
+render::CameraContext SimulationScene::Context(const render::CameraSpec& spec, double t_s) const {
+  render::CameraContext c;
+  c.focus_min_W = focus_min_W_;
+  c.focus_max_W = focus_max_W_;
+  c.origin_M = world_.frame.origin_M();
+  if (spec.mode == render::CameraSpec::Mode::kFollow) {
+    std::string names;
+    for (const VehicleInstance& v : world_.vehicles) {
+      names += (names.empty() ? "" : ", ") + v.name;
+      if (v.name != spec.vehicle) continue;
+      const Eigen::Isometry3d X_WB = BodyPoseW(v, core::FromSeconds(t_s));
+      c.vehicle_W = X_WB.translation();
+      const Eigen::Vector3d forward = X_WB.linear().col(0);
+      c.vehicle_yaw_rad = std::atan2(forward.y(), forward.x());
+      return c;
+    }
+    throw core::InputError("camera follow:" + spec.vehicle + ": the scene has no vehicle of that name (it has " +
+                           names + ")");
+  }
+  return c;
+}
+
+}  // namespace marssim::app

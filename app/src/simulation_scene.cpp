@@ -118,11 +118,11 @@ void SimulationScene::Update(Simulation& sim, double voxel_period_s) {
   }
 }
 
-std::string SimulationScene::HudText(const Simulation& sim) const {
+std::string SimulationScene::HudText(const Simulation& sim, double real_time_factor) const {
   char text[256];
   const double t = core::ToSeconds(sim.time());
   std::snprintf(text, sizeof text, "%s   t = %.2f / %.0f s   real-time factor %.2f", world_.config.name.c_str(), t,
-                world_.config.duration_s, t / std::max(1e-9, sim.wall_s()));
+                world_.config.duration_s, real_time_factor);
   return text;
 }
 

@@ -188,6 +188,15 @@ std::vector<double> YamlReader::Reals(const std::string& key, const std::vector<
   return Has(key) ? Reals(key, fallback.size(), lo, hi) : fallback;
 }
 
+std::vector<double> YamlReader::RealList(const std::string& key, double lo, double hi) const {
+  if (!Has(key)) return {};
+  const YAML::Node value = Get(key);
+  if (!value.IsSequence()) Fail(key, "expected a list of numbers, got " + Shown(value));
+  std::vector<double> out;
+  for (const auto& item : value) out.push_back(ToReal(key, item, lo, hi));
+  return out;
+}
+
 YamlReader YamlReader::Map(const std::string& key) const {
   if (!Has(key)) Fail(key, "is required (a mapping)");
   const YAML::Node value = Get(key);

@@ -86,3 +86,19 @@ TEST(YamlReader, ChoiceListsTheOptions) {
 }
 
 }  // namespace marssim::core
+
+namespace marssim::core {
+
+TEST(YamlReader, RealListTakesAnyLengthAndChecksEachValue) {
+  TempDir dir;
+  WriteFile(dir / "a.yaml", "t: [0.5, 2, 7]\nnone: []\nbad: [1, 20]\nscalar: 3\n");
+  const YamlReader r = YamlReader::LoadFile(dir / "a.yaml");
+  EXPECT_EQ(r.RealList("t", 0, 10), (std::vector<double>{0.5, 2, 7}));
+  EXPECT_TRUE(r.RealList("none", 0, 10).empty());
+  EXPECT_TRUE(r.RealList("absent", 0, 10).empty());
+  EXPECT_NE(ErrorOf([&] { r.RealList("bad", 0, 10); }).find("key 'bad': expected a number in [0, 10], got '20'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { r.RealList("scalar", 0, 10); }).find("expected a list of numbers"), std::string::npos);
+}
+
+}  // namespace marssim::core

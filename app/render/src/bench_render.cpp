@@ -1,6 +1,8 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstdio>
+#include <string>
 #include <iostream>
 
 #include "marssim/app/commands.hpp"
@@ -42,7 +44,12 @@ void BenchRender(const BenchRenderOptions& o) {
   j["terrain_generation_s"] = terrain_s;
   j["scene_graph_build_s"] = build_s;
   const double aspect = static_cast<double>(width) / height;
-  for (const char* camera : {"orbit", "top"}) {
+  // A rover's-eye view is the LOD's hardest case: full-resolution tiles at the feet, the DEM to the horizon.
+  const double ground_m = grid.ElevationAt(origin_M.x(), origin_M.y()).value_or(origin_M.z());
+  char ground[160];
+  std::snprintf(ground, sizeof ground, "%.3f,%.3f,%.3f:%.3f,%.3f,%.3f", origin_M.x(), origin_M.y(), ground_m + 2.0,
+                origin_M.x() + 300.0, origin_M.y() + 300.0, ground_m - 10.0);
+  for (const std::string& camera : {std::string("orbit"), std::string("top"), std::string(ground)}) {
     const CameraSpec spec = CameraSpec::Parse(camera);
     t = Clock::now();
     renderer.Render(graph.root(), ViewAt(spec, context, 0.0, aspect));
@@ -52,7 +59,7 @@ void BenchRender(const BenchRenderOptions& o) {
     t = Clock::now();
     for (int k = 1; k <= o.frames; ++k) renderer.Render(graph.root(), ViewAt(spec, context, k, aspect));
     const double warm_s = Since(t) / o.frames;
-    j[camera] = {{"first_frame_s", cold_s},
+    j[spec.mode == CameraSpec::Mode::kFixed ? "ground" : camera] = {{"first_frame_s", cold_s},
                  {"warm_frame_s", warm_s},
                  {"tiles_drawn", stats.tiles_drawn},
                  {"triangles_drawn", stats.triangles}};

@@ -112,6 +112,10 @@ View ViewAt(const CameraSpec& spec, const CameraContext& c, double t_s, double a
       break;
     }
   }
+  // A depth range of 5·10⁴ keeps 24-bit depth at millimetres on the focus (resolution ≈ d²/(near·2²⁴)).
+  const double d = (v.target_W - v.eye_W).norm();
+  v.near_m = std::max(0.02, d / 1000.0);
+  v.far_m = std::max(1000.0, 50.0 * (d + radius));
   return v;
 }
 

@@ -1,6 +1,7 @@
 #include "marssim/render/frame_writer.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -21,7 +22,8 @@ void FrameWriter::Write(app::Simulation& sim) {
   const auto start = std::chrono::steady_clock::now();
   const double t_s = core::ToSeconds(sim.time());
   scene_.Update(sim);
-  scene_.graph().SetHud(scene_.HudText(sim), spec_.width, spec_.height);
+  // The run's real-time factor so far (so a frame's HUD is the one output that depends on the wall clock).
+  scene_.graph().SetHud(scene_.HudText(sim, t_s / std::max(1e-9, sim.wall_s())), spec_.width, spec_.height);
   const double aspect = static_cast<double>(spec_.width) / spec_.height;
   const View view = ViewAt(spec_.camera, scene_.Context(spec_.camera, t_s), t_s, aspect);
   const osg::ref_ptr<osg::Image> image = renderer_.Render(scene_.graph().root(), view);

@@ -1,6 +1,6 @@
 #include "marssim/render/layers.hpp"
 
-#include <sstream>
+#include <algorithm>
 
 #include "marssim/core/error.hpp"
 
@@ -14,9 +14,11 @@ LayerSet LayerSet::All() {
 
 LayerSet LayerSet::Parse(const std::string& list) {
   LayerSet s;
-  std::stringstream in(list);
-  std::string name;
-  while (std::getline(in, name, ',')) {
+  std::size_t begin = 0;
+  while (begin <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', begin), list.size());
+    const std::string name = list.substr(begin, comma - begin);
+    begin = comma + 1;
     bool known = false;
     for (std::size_t k = 0; k < kLayerCount; ++k) {
       if (name == kLayerNames[k]) {

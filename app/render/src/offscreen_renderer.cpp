@@ -35,7 +35,7 @@ OffscreenRenderer::OffscreenRenderer(int width, int height) : impl_(std::make_un
   m.viewer->setThreadingModel(osgViewer::Viewer::SingleThreaded);
   m.viewer->setLightingMode(osg::View::NO_LIGHT);  // the scene graph carries its own sun
   m.viewer->getCamera()->setClearColor(osg::Vec4(0.06f, 0.06f, 0.09f, 1.0f));
-  m.viewer->getCamera()->setComputeNearFarMode(osg::CullSettings::COMPUTE_NEAR_FAR_USING_PRIMITIVES);
+  m.viewer->getCamera()->setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
 }
 
 OffscreenRenderer::~OffscreenRenderer() {
@@ -52,8 +52,8 @@ osg::ref_ptr<osg::Image> OffscreenRenderer::Render(osg::Node* scene, const View&
   OSMesaMakeCurrent(m.context, m.buffer.data(), GL_UNSIGNED_BYTE, m.width, m.height);  // another renderer may have drawn since
   if (m.viewer->getSceneData() != scene) m.viewer->setSceneData(scene);
   osg::Camera* camera = m.viewer->getCamera();
-  camera->setProjectionMatrixAsPerspective(view.vertical_fov_deg, static_cast<double>(m.width) / m.height, 0.05,
-                                           1e6);
+  camera->setProjectionMatrixAsPerspective(view.vertical_fov_deg, static_cast<double>(m.width) / m.height,
+                                           view.near_m, view.far_m);
   camera->setViewMatrixAsLookAt(osg::Vec3d(view.eye_W.x(), view.eye_W.y(), view.eye_W.z()),
                                 osg::Vec3d(view.target_W.x(), view.target_W.y(), view.target_W.z()),
                                 osg::Vec3d(view.up_W.x(), view.up_W.y(), view.up_W.z()));

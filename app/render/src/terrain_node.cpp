@@ -249,7 +249,7 @@ osg::ref_ptr<osg::Node> MakeTerrainNode(const terrain::HeightGrid& grid, const E
   osg::StateSet* ss = root->getOrCreateStateSet();
   ss->setMode(GL_LIGHTING, osg::StateAttribute::OFF | osg::StateAttribute::PROTECTED);
   // Pushed back a little so points, beams and lines lying on the surface win the depth test.
-  ss->setAttributeAndModes(new osg::PolygonOffset(1.0f, 1.0f));
+  ss->setAttributeAndModes(new osg::PolygonOffset(2.0f, 8.0f));
   return root;
 }
 

@@ -157,6 +157,8 @@ int View(const ViewOptions& o) {
 
   double target_s = 0.0;
   int shots = 0;
+  // Real-time factor over the last wall second: sim seconds simulated per wall second.
+  double rtf = 0.0, window_sim_s = 0.0, window_wall_s = 0.0;
   auto last = std::chrono::steady_clock::now();
   while (!viewer.done()) {
     const auto now = std::chrono::steady_clock::now();
@@ -167,11 +169,18 @@ int View(const ViewOptions& o) {
     controls.step = false;
     target_s = std::min(target_s, config.duration_s);
     if (target_s >= config.duration_s) controls.playing = false;
+    const double before_s = core::ToSeconds(sim.time());
     sim.AdvanceTo(core::FromSeconds(target_s));
+    window_sim_s += core::ToSeconds(sim.time()) - before_s;
+    window_wall_s += dt;
+    if (window_wall_s >= 1.0) {
+      rtf = window_sim_s / window_wall_s;
+      window_sim_s = window_wall_s = 0.0;
+    }
     if (controls.layers_changed) scene.graph().SetLayers(controls.layers);
     controls.layers_changed = false;
     scene.Update(sim, 1.0);
-    scene.graph().SetHud(scene.HudText(sim) + ControlsText(controls, world), width, height);
+    scene.graph().SetHud(scene.HudText(sim, rtf) + ControlsText(controls, world), width, height);
     if (controls.follow >= 0) {
       const auto& v = world.vehicles[static_cast<std::size_t>(controls.follow)];
       orbit->setCenter(Osg(app::BodyPoseW(v, sim.time()).translation()));

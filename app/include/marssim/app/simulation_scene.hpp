@@ -20,8 +20,8 @@ class SimulationScene {
   /// Brings every layer up to sim.time(). The voxels are refreshed only while the
   /// octomap layer is shown and at most every `voxel_period_s` of sim time.
   void Update(Simulation& sim, double voxel_period_s = 0.0);
-  /// The HUD line: scene, sim time, real-time factor of the simulation so far.
-  std::string HudText(const Simulation& sim) const;
+  /// The HUD line: scene, sim time and a real-time factor (sim seconds per wall second).
+  std::string HudText(const Simulation& sim, double real_time_factor) const;
   /// Camera context at t_s; an InputError when a followed vehicle does not exist.
   render::CameraContext Context(const render::CameraSpec& spec, double t_s) const;
 

@@ -34,6 +34,8 @@ class YamlReader {
   std::vector<double> Reals(const std::string& key, std::size_t count, double lo, double hi) const;
   std::vector<double> Reals(const std::string& key, const std::vector<double>& fallback, double lo,
                             double hi) const;
+  /// A list of numbers of any length (e.g. frame times); empty when the key is absent.
+  std::vector<double> RealList(const std::string& key, double lo, double hi) const;
 
   YamlReader Map(const std::string& key) const;
   /// A list of mappings; an empty list is an error unless allow_empty.

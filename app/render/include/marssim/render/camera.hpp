@@ -1,5 +1,5 @@
 #pragma once
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <string>
 
@@ -25,6 +25,9 @@ struct CameraSpec {
 struct View {
   Eigen::Vector3d eye_W, target_W, up_W;
   double vertical_fov_deg = 40.0;
+  /// Clip planes, fixed by the view alone so that toggling a layer cannot move
+  /// them (and change the depth test where the layer is not).
+  double near_m = 0.05, far_m = 1000.0;
 };
 
 /// What the camera is about: the box it frames, and for kFollow the vehicle's pose.

@@ -55,3 +55,7 @@ vehicles:
 mapping:
   resolution_m: 0.1
   max_range_m: 20.0
+frames:                          # a PNG in OUT/frames/ at the end of the pass (docs/scene-format.md)
+  at_s: [12]
+  camera: orbit
+  size: 960x540

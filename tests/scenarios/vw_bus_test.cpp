@@ -5,11 +5,13 @@
 
 #include <Eigen/Core>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "image_support.hpp"
 #include "test_support.hpp"
 
 namespace marssim {
@@ -22,6 +24,7 @@ using marssim::testing::TempDir;
 class VwBus : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
+    unsetenv("DISPLAY");  // frames are drawn off-screen, with no display
     dir_ = std::make_unique<TempDir>();
     const std::string scene = marssim::testing::SourceDir() + "/scenes/vw_bus.yaml";
     for (const char* out : {"a", "b"}) {
@@ -161,6 +164,45 @@ TEST_F(VwBus, MergedCloudIsColouredBySource) {
   const unsigned char* last = reinterpret_cast<const unsigned char*>(ply.data() + header_end + 27 * (n - 1) + 24);
   EXPECT_EQ(first[2], 255);  // the UAV comes first: blue
   EXPECT_EQ(last[0], 255);   // the UGV last: red
+}
+
+using marssim::testing::CountPixels;
+using marssim::testing::IsBackground;
+using marssim::testing::IsBlue;
+using marssim::testing::IsRed;
+using marssim::testing::LoadPng;
+using marssim::testing::Pixel;
+
+TEST_F(VwBus, RunDrawsTheFrameItsSceneAsksFor) {
+  const osg::ref_ptr<osg::Image> frame = LoadPng(*dir_ / "a/frames/frame_0000_t00012.000.png");
+  ASSERT_TRUE(frame.valid());
+  EXPECT_EQ(frame->s(), 960);
+  EXPECT_EQ(frame->t(), 540);
+  const int pixels = frame->s() * frame->t();
+  EXPECT_GT(pixels - CountPixels(*frame, IsBackground), pixels / 2);  // the terrain fills most of the frame
+  EXPECT_GT(CountPixels(*frame, IsRed), 500);
+  EXPECT_GT(CountPixels(*frame, IsBlue), 5000);
+}
+
+/// The paper's figure 9: the bus cloud from the side and from above (UGV red,
+/// UAV blue), and the merged OctoMap, drawn from the run's folder alone.
+TEST_F(VwBus, RenderRunDrawsTheFigure9Views) {
+  const auto r = RunMarssim({"render", "--run", *dir_ / "a", "--out", *dir_ / "fig9", "--size", "800x450"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const osg::ref_ptr<osg::Image> side = LoadPng(*dir_ / "fig9/side.png"), top = LoadPng(*dir_ / "fig9/top.png");
+  const osg::ref_ptr<osg::Image> octomap = LoadPng(*dir_ / "fig9/octomap.png");
+  ASSERT_TRUE(side.valid() && top.valid() && octomap.valid());
+  // From the south the UGV's turret saw the south wall (red) and the UAV the roof edge (blue).
+  EXPECT_GT(CountPixels(*side, IsRed), 1000);
+  EXPECT_GT(CountPixels(*side, IsBlue), 1000);
+  // From above the roof is the UAV's.
+  EXPECT_GT(CountPixels(*top, IsBlue), 5000);
+  // Occupied voxels coloured by height: greens and yellows (in sun or shade) are the
+  // bus's walls; nothing else in the frame is that colour (the terrain is brown, the ground voxels blue).
+  auto wall_colour = [](const Pixel& p) { return p.g > 80 && 2 * p.b < p.g; };
+  EXPECT_GT(CountPixels(*octomap, wall_colour), 2000);
+  EXPECT_GT(CountPixels(*octomap, IsRed), 2000);  // the roof, the highest voxels
 }
 
 }  // namespace

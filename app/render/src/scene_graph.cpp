@@ -1,5 +1,6 @@
 #include "marssim/render/scene_graph.hpp"
 
+#include <osg/Depth>
 #include <osg/Geode>
 #include <osg/LightSource>
 #include <osg/LineWidth>
@@ -105,9 +106,15 @@ SceneGraph::SceneGraph(const terrain::HeightGrid* grid, const Eigen::Vector3d& o
   root_->getOrCreateStateSet()->setMode(GL_LIGHT0, osg::StateAttribute::ON);
   root_->getOrCreateStateSet()->setMode(GL_LIGHTING, osg::StateAttribute::ON);
   root_->getOrCreateStateSet()->setMode(GL_NORMALIZE, osg::StateAttribute::ON);
-  for (auto& b : branches_) {
-    b = new osg::Group;
-    root_->addChild(b);
+  // Each layer draws in its own render bin, in Layer order, so that the draw order
+  // (which decides the depth test where a point lies exactly on the terrain) is the
+  // same whichever other layers are shown. Beams, translucent, sort back to front last.
+  for (std::size_t k = 0; k < kLayerCount; ++k) {
+    branches_[k] = new osg::Group;
+    const bool translucent = static_cast<Layer>(k) == Layer::kBeams;
+    branches_[k]->getOrCreateStateSet()->setRenderBinDetails(translucent ? 100 : static_cast<int>(k) + 1,
+                                                             translucent ? "DepthSortedBin" : "RenderBin");
+    root_->addChild(branches_[k]);
   }
   if (grid != nullptr) {
     terrain_ = MakeTerrainNode(*grid, origin_M);
@@ -128,9 +135,14 @@ SceneGraph::SceneGraph(const terrain::HeightGrid* grid, const Eigen::Vector3d& o
   }
   for (Layer l : {Layer::kBeams, Layer::kClouds, Layer::kTrajectories}) Unlit(*Branch(l));
   Branch(Layer::kClouds)->getOrCreateStateSet()->setAttributeAndModes(new osg::Point(2.0f));
+  // Every ground return lies exactly on the terrain: a depth range pulled in by 10⁻⁵
+  // (about 170 steps of a 24-bit depth buffer) lets points and paths win that tie
+  // always, instead of by rounding (which flipped with the rest of the frame).
+  for (Layer l : {Layer::kClouds, Layer::kTrajectories}) {
+    Branch(l)->getOrCreateStateSet()->setAttributeAndModes(new osg::Depth(osg::Depth::LESS, 0.0, 1.0 - 1e-5));
+  }
   osg::StateSet* beams = Branch(Layer::kBeams)->getOrCreateStateSet();
   beams->setMode(GL_BLEND, osg::StateAttribute::ON);
-  beams->setRenderingHint(osg::StateSet::TRANSPARENT_BIN);
   Branch(Layer::kTrajectories)->getOrCreateStateSet()->setAttributeAndModes(new osg::LineWidth(2.0f));
 
   // HUD: an orthographic overlay drawn after the scene, in pixels.
@@ -186,7 +198,7 @@ void SceneGraph::SetBeams(const std::vector<BeamFan>& fans) {
     }
   }
   // Translucent, so that a fan of 1081 beams does not hide what it scans.
-  g->setColorArray(OneColour(osg::Vec4(0.3f, 1.0f, 0.3f, 0.35f)), osg::Array::BIND_OVERALL);
+  g->setColorArray(OneColour(osg::Vec4(0.3f, 1.0f, 0.3f, 0.2f)), osg::Array::BIND_OVERALL);
   static_cast<osg::DrawArrays*>(g->getPrimitiveSet(0))->setCount(static_cast<GLsizei>(v->size()));
   osg::ref_ptr<osg::Geode> geode = new osg::Geode;
   geode->addDrawable(g);

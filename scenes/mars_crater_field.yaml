@@ -50,3 +50,7 @@ vehicles:
       - name: utm_vertical
         mount: uav_vertical
         position_m: [0.0, 0.0, 0.1]
+frames:                          # PNGs in OUT/frames/ at 0, 10 and 20 s (docs/rendering.md)
+  every_s: 10
+  camera: orbit
+  size: 1280x720

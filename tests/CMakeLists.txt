@@ -74,6 +74,9 @@ foreach(t offscreen_renderer terrain_node scene_graph)
   marssim_test(render_${t}_test SOURCES render/${t}_test.cpp LIBS PkgConfig::OSMESA marssim::offscreen marssim_image_support)
 endforeach()
 
+marssim_test(app_view_window_test WHOLE SOURCES app/view_window_test.cpp LIBS marssim_image_support)
+add_dependencies(app_view_window_test marssim-view)
+
 marssim_test(scenario_vw_bus_test WHOLE SOURCES scenarios/vw_bus_test.cpp LIBS marssim::app marssim_image_support)
 marssim_test(scenario_vw_bus_render_test WHOLE SOURCES scenarios/vw_bus_render_test.cpp
              LIBS PkgConfig::OSMESA marssim::offscreen marssim_image_support)

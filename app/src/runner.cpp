@@ -122,6 +122,7 @@ Simulation::~Simulation() = default;
 
 void Simulation::AdvanceTo(Time t) {
   State& s = *s_;
+  s.timer.Lap("frames");  // what the caller did since the last step: drawing frames, or nothing
   t = std::min(t, end());
   while (s.next_job < s.jobs.size() && s.jobs[s.next_job].t_first < t) {
     const Time chunk_end = std::min(t, s.jobs[s.next_job].t_first + kChunk);

@@ -103,6 +103,17 @@ TEST_F(RenderCli, DrawsTheRequestedFrames) {
   EXPECT_TRUE(std::filesystem::exists(dir_ / "frames/frame_0001_t00000.500.png"));
 }
 
+TEST_F(RenderCli, FramesWithoutTheHudAreByteIdentical) {
+  for (const char* out : {"a", "b"}) {
+    const CommandResult r = RunMarssim({"render", dir_ / "s.yaml", "--out", dir_ / out, "--at", "0.5", "--size",
+                                        "200x120", "--layers", "terrain,vehicles,beams,clouds,octomap", "--no-progress"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const std::string a = marssim::testing::ReadFile(dir_ / "a/frame_0000_t00000.500.png");
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_TRUE(a == marssim::testing::ReadFile(dir_ / "b/frame_0000_t00000.500.png"));
+}
+
 TEST(ViewCli, BadInputIsOneLineBeforeAnyWindowOpens) {
   TempDir dir;
   WriteFile(dir / "s.yaml", Scene());

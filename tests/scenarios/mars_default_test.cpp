@@ -15,7 +15,8 @@ TEST(MarsDefaultScene, RunsAndWritesEveryOutput) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"summary.json", "clouds/ugv.ply", "clouds/uav.ply", "clouds/merged.ply", "maps/ugv.bt",
                         "maps/uav.bt", "maps/merged.bt", "trajectories/ugv_truth.tum", "trajectories/uav_truth.tum",
-                        "truth/terrain.tif", "truth/meshes.ply"}) {
+                        "truth/terrain.tif", "truth/meshes.ply", "frames/frame_0000_t00000.000.png",
+                        "frames/frame_0002_t00020.000.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / ("out/" + std::string(f)))) << f;
   }
   const auto s = nlohmann::json::parse(marssim::testing::ReadFile(dir / "out/summary.json"));

@@ -240,7 +240,10 @@ void SceneGraph::SetVoxels(const std::vector<Voxel>& voxels) {
   osg::ref_ptr<osg::Geometry> g = NewGeometry(GL_QUADS);
   auto* v = static_cast<osg::Vec3Array*>(g->getVertexArray());
   osg::ref_ptr<osg::Vec3Array> n = new osg::Vec3Array;
-  osg::ref_ptr<osg::Vec4Array> c = new osg::Vec4Array;
+  osg::ref_ptr<osg::Vec4ubArray> c = new osg::Vec4ubArray;
+  v->reserve(8 * voxels.size());  // a surface voxel shows about two faces
+  n->reserve(8 * voxels.size());
+  c->reserve(8 * voxels.size());
   // The six faces of a unit cube, counter-clockwise from outside: normal axis, then four corners.
   static const int kFaces[6][4][3] = {
       {{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}},     {{-1, -1, -1}, {-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1}},
@@ -260,7 +263,9 @@ void SceneGraph::SetVoxels(const std::vector<Voxel>& voxels) {
   occupied.reserve(voxels.size());
   for (const Voxel& x : voxels) occupied.insert(key(ToVec(x.centre_W), x.size_m));
   for (const Voxel& x : voxels) {
-    const osg::Vec4 colour = HeightColour(x.centre_W.z(), low, high);
+    const osg::Vec4 rgba = HeightColour(x.centre_W.z(), low, high) * 255.0f;
+    const osg::Vec4ub colour(static_cast<unsigned char>(rgba.r()), static_cast<unsigned char>(rgba.g()),
+                             static_cast<unsigned char>(rgba.b()), 255);
     const float h = 0.5f * x.size_m;
     for (int f = 0; f < 6; ++f) {
       if (occupied.count(key(ToVec(x.centre_W) + kNormals[f] * x.size_m, x.size_m)) != 0) continue;

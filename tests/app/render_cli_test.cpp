@@ -121,5 +121,16 @@ TEST(ViewCli, BadInputIsOneLineBeforeAnyWindowOpens) {
   ExpectOneLineError(RunMarssim({"view", dir / "missing.yaml"}), "missing.yaml");
 }
 
+TEST(ViewCli, NoDisplayIsOneLine) {
+  TempDir dir;
+  WriteFile(dir / "s.yaml", Scene());
+  unsetenv("DISPLAY");
+  const CommandResult r = RunMarssim({"view", dir / "s.yaml"});
+  EXPECT_FALSE(r.signalled);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(LineCount(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("no display: DISPLAY is not set"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace marssim::app

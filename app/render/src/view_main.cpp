@@ -9,6 +9,7 @@
 #include <osgViewer/Viewer>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -110,6 +111,37 @@ std::string ControlsText(const Controls& c, const app::World& w) {
   return text;
 }
 
+/// Sim seconds simulated per wall second, over the last wall second.
+class RateMeter {
+ public:
+  void Add(double sim_s, double wall_s) {
+    sim_s_ += sim_s;
+    wall_s_ += wall_s;
+    if (wall_s_ < 1.0) return;
+    rate_ = sim_s_ / wall_s_;
+    sim_s_ = wall_s_ = 0.0;
+  }
+  double rate() const { return rate_; }
+
+ private:
+  double rate_ = 0.0, sim_s_ = 0.0, wall_s_ = 0.0;
+};
+
+/// The window on `display`, titled "marssim: <scene>" so that scripts find it (xdotool search --name).
+void OpenWindow(osgViewer::Viewer& viewer, const std::string& title, const char* display, int width, int height) {
+  osg::setNotifyLevel(osg::FATAL);  // OSG's own lines about a failed window; ours below says it once
+  viewer.setUpViewInWindow(40, 40, width, height);
+  viewer.setThreadingModel(osgViewer::Viewer::SingleThreaded);
+  viewer.setLightingMode(osg::View::NO_LIGHT);  // the scene graph carries its own sun
+  viewer.getCamera()->setClearColor(osg::Vec4(0.06f, 0.06f, 0.09f, 1.0f));
+  viewer.realize();
+  osg::setNotifyLevel(osg::WARN);
+  if (!viewer.isRealized()) throw std::runtime_error(std::string("cannot open a window on display '") + display + "'");
+  osgViewer::Viewer::Windows windows;
+  viewer.getWindows(windows);
+  for (auto* w : windows) w->setWindowName(title);
+}
+
 int View(const ViewOptions& o) {
   int width = 0, height = 0;
   render::ParseFrameSize(o.size, &width, &height);
@@ -121,24 +153,25 @@ int View(const ViewOptions& o) {
   std::error_code ec;
   std::filesystem::create_directories(o.screenshot_dir, ec);
   if (ec) throw core::InputError(o.screenshot_dir + ": cannot create the screenshot folder (" + ec.message() + ")");
-
   app::SceneConfig config = app::LoadScene(o.scene);
   if (o.seed) config.seed = *o.seed;
+  // Input problems first, then the display, then the costly world.
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0') {
+    throw std::runtime_error("no display: DISPLAY is not set (start an X server or Xvfb; 'marssim render' needs none)");
+  }
   const app::World world = app::BuildWorld(config);
   app::SimulationScene scene(world);
   const render::CameraContext context = scene.Context(camera, 0.0);
-  if (camera.mode == render::CameraSpec::Mode::kFollow) {
-    for (std::size_t v = 0; v < world.vehicles.size(); ++v) {
-      if (world.vehicles[v].name == camera.vehicle) controls.follow = static_cast<int>(v);
+  for (std::size_t v = 0; v < world.vehicles.size(); ++v) {
+    if (camera.mode == render::CameraSpec::Mode::kFollow && world.vehicles[v].name == camera.vehicle) {
+      controls.follow = static_cast<int>(v);
     }
   }
   app::Simulation sim(world, "", false);
 
   osgViewer::Viewer viewer;
-  viewer.setUpViewInWindow(40, 40, width, height);
-  viewer.setThreadingModel(osgViewer::Viewer::SingleThreaded);
-  viewer.setLightingMode(osg::View::NO_LIGHT);
-  viewer.getCamera()->setClearColor(osg::Vec4(0.06f, 0.06f, 0.09f, 1.0f));
+  OpenWindow(viewer, "marssim: " + config.name, display, width, height);
   viewer.setSceneData(scene.graph().root());
   viewer.addEventHandler(new KeyHandler(&controls, static_cast<int>(world.vehicles.size())));
   osg::ref_ptr<osgGA::OrbitManipulator> orbit = new osgGA::OrbitManipulator;
@@ -147,43 +180,28 @@ int View(const ViewOptions& o) {
   viewer.setCameraManipulator(orbit);
   osg::ref_ptr<Screenshot> screenshot = new Screenshot;
   viewer.getCamera()->setFinalDrawCallback(screenshot);
-  viewer.realize();
-  if (!viewer.isRealized()) throw std::runtime_error("cannot open a window (is DISPLAY set to a running X server?)");
-
-  // The window is titled "marssim: <scene>" so scripts can find it (xdotool search --name).
-  osgViewer::Viewer::Windows windows;
-  viewer.getWindows(windows);
-  for (auto* w : windows) w->setWindowName("marssim: " + config.name);
 
   double target_s = 0.0;
   int shots = 0;
-  // Real-time factor over the last wall second: sim seconds simulated per wall second.
-  double rtf = 0.0, window_sim_s = 0.0, window_wall_s = 0.0;
+  RateMeter rate;
   auto last = std::chrono::steady_clock::now();
   while (!viewer.done()) {
     const auto now = std::chrono::steady_clock::now();
     const double dt = std::chrono::duration<double>(now - last).count();
     last = now;
-    if (controls.playing) target_s += dt * controls.speed;
-    if (controls.step) target_s += kStepS;
+    target_s = std::min(config.duration_s, target_s + (controls.playing ? dt * controls.speed : 0.0) +
+                                               (controls.step ? kStepS : 0.0));
     controls.step = false;
-    target_s = std::min(target_s, config.duration_s);
     if (target_s >= config.duration_s) controls.playing = false;
     const double before_s = core::ToSeconds(sim.time());
     sim.AdvanceTo(core::FromSeconds(target_s));
-    window_sim_s += core::ToSeconds(sim.time()) - before_s;
-    window_wall_s += dt;
-    if (window_wall_s >= 1.0) {
-      rtf = window_sim_s / window_wall_s;
-      window_sim_s = window_wall_s = 0.0;
-    }
+    rate.Add(core::ToSeconds(sim.time()) - before_s, dt);
     if (controls.layers_changed) scene.graph().SetLayers(controls.layers);
     controls.layers_changed = false;
     scene.Update(sim, 1.0);
-    scene.graph().SetHud(scene.HudText(sim, rtf) + ControlsText(controls, world), width, height);
+    scene.graph().SetHud(scene.HudText(sim, rate.rate()) + ControlsText(controls, world), width, height);
     if (controls.follow >= 0) {
-      const auto& v = world.vehicles[static_cast<std::size_t>(controls.follow)];
-      orbit->setCenter(Osg(app::BodyPoseW(v, sim.time()).translation()));
+      orbit->setCenter(Osg(app::BodyPoseW(world.vehicles[static_cast<std::size_t>(controls.follow)], sim.time()).translation()));
     }
     if (controls.screenshot) {
       char name[64];

@@ -8,12 +8,13 @@
 
 namespace marssim::app {
 namespace {
-constexpr int kKnotsPerScan = 16;
-}  // namespace
 
 using core::Time;
 namespace fs = std::filesystem;
 
+constexpr int kKnotsPerScan = 16;  // pose knots per scan; the pose between them is interpolated
+
+}  // namespace
 
 std::vector<ScanJob> PlanScans(const World& w) {
   std::vector<ScanJob> jobs;

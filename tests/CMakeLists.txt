@@ -12,6 +12,13 @@ target_compile_definitions(marssim_test_support PUBLIC
   MARSSIM_SHARED_DATA_DIR="${MARSSIM_SHARED_DATA_DIR}")
 add_dependencies(marssim_test_support marssim)
 
+# The sanitizer build ignores the leaks inside Mesa (support/lsan_suppressions.txt);
+# child processes (the marssim executable run by tests) inherit the setting.
+set(MARSSIM_TEST_ENVIRONMENT "")
+if(MARSSIM_SANITIZE)
+  set(MARSSIM_TEST_ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/support/lsan_suppressions.txt")
+endif()
+
 # marssim_test(NAME SOURCES... LIBS...): one executable per test file.
 # WHOLE: one CTest test for the whole file (scenario fixtures that run a scene once).
 function(marssim_test name)
@@ -20,9 +27,9 @@ function(marssim_test name)
   target_link_libraries(${name} PRIVATE marssim_test_support ${ARG_LIBS})
   if(ARG_WHOLE)
     add_test(NAME ${name} COMMAND ${name})
-    set_tests_properties(${name} PROPERTIES TIMEOUT 900)
+    set_tests_properties(${name} PROPERTIES TIMEOUT 900 ENVIRONMENT "${MARSSIM_TEST_ENVIRONMENT}")
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "${MARSSIM_TEST_ENVIRONMENT}")
   endif()
 endfunction()
 

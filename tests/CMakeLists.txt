@@ -16,7 +16,7 @@ add_dependencies(marssim_test_support marssim)
 # child processes (the marssim executable run by tests) inherit the setting.
 set(MARSSIM_TEST_ENVIRONMENT "")
 if(MARSSIM_SANITIZE)
-  set(MARSSIM_TEST_ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/support/lsan_suppressions.txt")
+  set(MARSSIM_TEST_ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/support/lsan_suppressions.txt:print_suppressions=0")
 endif()
 
 # marssim_test(NAME SOURCES... LIBS...): one executable per test file.

@@ -68,7 +68,9 @@ class ViewWindow : public ::testing::Test {
 
 TEST_F(ViewWindow, RespondsToItsKeys) {
   const std::string scene = testing::SourceDir() + "/scenes/vw_bus.yaml";
-  ASSERT_EQ(Shell("(DISPLAY=" + display_ + " '" + MARSSIM_BINARY + "' view '" + scene +
+  // In the sanitizer build, leak checks are off for the window's process only: Mesa's GLX
+  // driver is loaded and unloaded at run time, so LeakSanitizer cannot name it to suppress it.
+  ASSERT_EQ(Shell("(DISPLAY=" + display_ + " ASAN_OPTIONS=detect_leaks=0 '" + MARSSIM_BINARY + "' view '" + scene +
                   "' --size 640x360 --paused --screenshot-dir " + dir_ / "shots" + " >" + dir_ / "view.log" +
                   " 2>&1; echo $? >" + dir_ / "view.rc) &"),
             0);

@@ -18,7 +18,8 @@ TEST(FrameSize, ParsesWidthByHeight) {
 }
 
 TEST(FrameTimes, DefaultIsOneFrameAtTheEnd) {
-  const auto t = FrameTimes(FrameSpec{}, 12.0);
+  const FrameSpec defaults;
+  const auto t = FrameTimes(defaults, 12.0);
   ASSERT_EQ(t.size(), 1u);
   EXPECT_EQ(t[0], core::FromSeconds(12.0));
 }

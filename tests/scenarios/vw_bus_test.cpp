@@ -146,7 +146,9 @@ TEST_F(VwBus, ParkedUgvImuFeelsGravityAndStampsFollowThePpsClock) {
   while (std::getline(in, line)) {
     double t, stamp, g[3], a[3];
     ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &t, &stamp, g, g + 1, g + 2, a, a + 1, a + 2), 8);
-    if (t >= 1.0) EXPECT_NEAR(stamp, t, 1.5e-6) << t;  // PPS-disciplined from the first pulse on
+    if (t >= 1.0) {
+      EXPECT_NEAR(stamp, t, 1.5e-6) << t;  // PPS-disciplined from the first pulse on
+    }
     f += Eigen::Vector3d(a[0], a[1], a[2]);
     ++n;
   }

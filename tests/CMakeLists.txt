@@ -33,7 +33,7 @@ function(marssim_test name)
   endif()
 endfunction()
 
-foreach(t time rotation frames random yaml_reader parallel pose_track atmosphere)
+foreach(t time rotation frames random yaml_reader parallel pose_track atmosphere text_fields)
   marssim_test(core_${t}_test SOURCES core/${t}_test.cpp LIBS marssim::core)
 endforeach()
 marssim_test(comm_laser_scan_test SOURCES comm/laser_scan_test.cpp LIBS marssim::comm)

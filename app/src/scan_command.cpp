@@ -7,6 +7,7 @@
 #include "marssim/app/outputs.hpp"
 #include "marssim/app/world.hpp"
 #include "marssim/core/error.hpp"
+#include "marssim/core/text_fields.hpp"
 #include "marssim/core/rotation.hpp"
 #include "marssim/sensors/utm30lx.hpp"
 #include "marssim/terrain/dem_io.hpp"
@@ -16,18 +17,7 @@ namespace marssim::app {
 namespace {
 
 std::vector<double> ParsePose(const std::string& text) {
-  std::vector<double> v;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ',')) {
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw core::InputError("--pose: '" + item + "' is not a number (expected E,N,U,YAW,PITCH,ROLL)");
-    }
-  }
+  const std::vector<double> v = core::ParseNumberList(text, "--pose", "E,N,U,YAW,PITCH,ROLL");
   if (v.size() != 6) throw core::InputError("--pose: expected 6 comma-separated numbers E,N,U,YAW,PITCH,ROLL");
   return v;
 }

@@ -68,7 +68,7 @@ TEST_F(RenderCli, TimePastTheSceneEnd) {
 }
 
 TEST_F(RenderCli, MalformedTimesAndSize) {
-  ExpectOneLineError(Render({"--at", "0.2,x"}), "'x' is not a time");
+  ExpectOneLineError(Render({"--at", "0.2,x"}), "--at: 'x' is not a number (expected sim times");
   ExpectOneLineError(Render({"--size", "640by480"}), "frame size '640by480'");
 }
 

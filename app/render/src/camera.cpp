@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <vector>
 
 #include "marssim/core/error.hpp"
+#include "marssim/core/text_fields.hpp"
 
 namespace marssim::render {
 namespace {
@@ -14,21 +14,14 @@ constexpr double kPi = 3.14159265358979323846;
 const char* const kExpected = "expected orbit, top, side, follow:VEHICLE or E,N,U:E,N,U (eye:target in map metres)";
 
 bool ParseTriple(const std::string& text, Eigen::Vector3d* v) {
-  std::stringstream in(text);
-  std::string field;
-  std::vector<double> values;
-  while (std::getline(in, field, ',')) {
-    std::size_t used = 0;
-    try {
-      values.push_back(std::stod(field, &used));
-    } catch (const std::exception&) {
-      return false;
-    }
-    if (used != field.size() || !std::isfinite(values.back())) return false;
+  try {
+    const std::vector<double> values = core::ParseNumberList(text, "--camera", kExpected);
+    if (values.size() != 3) return false;
+    *v = Eigen::Vector3d(values[0], values[1], values[2]);
+    return true;
+  } catch (const core::InputError&) {
+    return false;  // the caller names the whole camera text
   }
-  if (values.size() != 3) return false;
-  *v = Eigen::Vector3d(values[0], values[1], values[2]);
-  return true;
 }
 
 }  // namespace

@@ -1,8 +1,7 @@
 #include "marssim/render/layers.hpp"
 
-#include <algorithm>
-
 #include "marssim/core/error.hpp"
+#include "marssim/core/text_fields.hpp"
 
 namespace marssim::render {
 
@@ -14,11 +13,7 @@ LayerSet LayerSet::All() {
 
 LayerSet LayerSet::Parse(const std::string& list) {
   LayerSet s;
-  std::size_t begin = 0;
-  while (begin <= list.size()) {
-    const std::size_t comma = std::min(list.find(',', begin), list.size());
-    const std::string name = list.substr(begin, comma - begin);
-    begin = comma + 1;
+  for (const std::string& name : core::SplitFields(list)) {
     bool known = false;
     for (std::size_t k = 0; k < kLayerCount; ++k) {
       if (name == kLayerNames[k]) {

@@ -1,41 +1,16 @@
 #include <cstdio>
 #include <iostream>
-#include <sstream>
 
 #include "marssim/app/outputs.hpp"
 #include "marssim/app/runner.hpp"
 #include "marssim/app/scene_config.hpp"
 #include "marssim/app/world.hpp"
 #include "marssim/core/error.hpp"
+#include "marssim/core/text_fields.hpp"
 #include "marssim/render/commands.hpp"
 #include "marssim/render/frame_writer.hpp"
 
 namespace marssim::render {
-namespace {
-
-std::vector<double> ParseTimes(const std::string& text) {
-  std::vector<double> times;
-  std::stringstream in(text);
-  std::string field;
-  while (std::getline(in, field, ',')) {
-    std::size_t used = 0;
-    double t = 0;
-    try {
-      t = std::stod(field, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != field.size()) {
-      throw core::InputError("--at '" + text + "': '" + field + "' is not a time in seconds (expected T[,T...])");
-    }
-    times.push_back(t);
-  }
-  if (times.empty()) throw core::InputError("--at is empty (expected T[,T...] in seconds)");
-  return times;
-}
-
-}  // namespace
-
 void RenderCommand(const RenderOptions& o) {
   int width = 0, height = 0;
   ParseFrameSize(o.size, &width, &height);
@@ -52,7 +27,7 @@ void RenderCommand(const RenderOptions& o) {
   FrameSpec spec;
   spec.width = width;
   spec.height = height;
-  if (!o.at.empty()) spec.at_s = ParseTimes(o.at);
+  if (!o.at.empty()) spec.at_s = core::ParseNumberList(o.at, "--at", "sim times T[,T...] in seconds");
   spec.every_s = o.every_s;
   if (!o.camera.empty()) spec.camera = CameraSpec::Parse(o.camera);
   if (!o.layers.empty()) spec.layers = LayerSet::Parse(o.layers);

@@ -10,7 +10,7 @@ namespace marssim::app {
 namespace {
 
 using marssim::testing::CommandResult;
-using marssim::testing::LineCount;
+using marssim::testing::ExpectOneLineError;
 using marssim::testing::RunMarssim;
 using marssim::testing::TempDir;
 using marssim::testing::WriteFile;
@@ -32,13 +32,6 @@ std::string Scene(const std::string& dem_line, const std::string& range = "30") 
   s.replace(s.find("DEM_LINE"), 8, dem_line);
   s.replace(s.find("RANGE"), 5, range);
   return s;
-}
-
-void ExpectOneLineError(const CommandResult& r, const std::string& needle) {
-  EXPECT_FALSE(r.signalled) << r.err;
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_EQ(LineCount(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
 }
 
 CommandResult RunScene(const TempDir& dir, const std::string& text) {

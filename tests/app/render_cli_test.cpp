@@ -11,6 +11,7 @@ namespace marssim::app {
 namespace {
 
 using marssim::testing::CommandResult;
+using marssim::testing::ExpectOneLineError;
 using marssim::testing::LineCount;
 using marssim::testing::RunMarssim;
 using marssim::testing::SourceDir;
@@ -32,13 +33,6 @@ std::string Scene(const std::string& frames = "") {
   std::string s = kScene;
   s.replace(s.find("FRAMES"), 6, frames);
   return s;
-}
-
-void ExpectOneLineError(const CommandResult& r, const std::string& needle) {
-  EXPECT_FALSE(r.signalled) << r.err;
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(LineCount(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
 }
 
 class RenderCli : public ::testing::Test {

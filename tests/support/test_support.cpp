@@ -1,5 +1,7 @@
 #include "test_support.hpp"
 
+#include <gtest/gtest.h>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,6 +13,13 @@
 #include <stdexcept>
 
 namespace marssim::testing {
+
+void ExpectOneLineError(const CommandResult& r, const std::string& needle) {
+  EXPECT_FALSE(r.signalled) << r.err;
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(LineCount(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+}
 
 CommandResult RunMarssim(const std::vector<std::string>& args) {
   static int counter = 0;

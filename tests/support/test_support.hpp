@@ -13,6 +13,9 @@ struct CommandResult {
 /// Runs the marssim executable with `args` (each passed as one argument).
 CommandResult RunMarssim(const std::vector<std::string>& args);
 
+/// Bad input as the CLI must report it: no crash, exit 2, one stderr line containing `needle`.
+void ExpectOneLineError(const CommandResult& r, const std::string& needle);
+
 /// A fresh empty folder under the system temp dir, removed at destruction.
 class TempDir {
  public:

@@ -26,6 +26,7 @@ struct Cli {
   GenerateOptions generate;
   BenchRaycastOptions bench;
   BenchPhysicsOptions bench_physics;
+  BenchMappingOptions bench_mapping;
   ImuStaticOptions imu;
   std::string imu_errors = "on";
   std::string allan_file;
@@ -114,6 +115,9 @@ void AddBench(CLI::App& app, Cli& cli) {
   p->add_option("--seconds", cli.bench_physics.seconds, "Simulated seconds");
   p->add_option("--rate", cli.bench_physics.rate_hz, "Physics rate [Hz]");
   p->callback([&] { BenchPhysics(cli.bench_physics); });
+  auto* m = b->add_subcommand("mapping", "OctoMap insertPointCloud vs the mapper's fast path on the same scans; trees compared");
+  m->add_option("--seconds", cli.bench_mapping.seconds, "Seconds of scans per scanner (a turret sweep, a vertical UAV scan)");
+  m->callback([&] { BenchMapping(cli.bench_mapping); });
   auto* g = b->add_subcommand("render", "Off-screen frame times of a large DEM with Mesa's software renderer");
   auto* gdem = g->add_option("--dem", cli.bench_render.dem, "DEM file (default: a generated one)");
   g->add_option("--size", cli.bench_render.size, "Posts per side of the generated DEM")->excludes(gdem);

@@ -98,7 +98,6 @@ struct Simulation::State {
   std::unique_ptr<ProgressLine> progress;
   PhaseTimer timer;
   std::chrono::steady_clock::time_point wall_start = std::chrono::steady_clock::now();
-  bool map_dirty = false;
 
   double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); }
   void SimulateChunk(std::size_t begin, std::size_t end);
@@ -139,20 +138,21 @@ void Simulation::State::SimulateChunk(std::size_t begin, std::size_t end) {
   std::vector<ScanOutput> results(end - begin);
   core::ParallelFor(results.size(), [&](std::size_t i) { results[i] = SimulateScan(w, jobs[begin + i]); });
   timer.Lap("lasers");
-  // Each map takes the chunk's scans in time order; maps are independent, so they fill in parallel.
-  core::ParallelFor(maps.size(), [&](std::size_t m) {
-    auto to_enu = [](const std::vector<Eigen::Vector3d>& p_N) {
-      std::vector<Eigen::Vector3d> p;
-      p.reserve(p_N.size());
-      for (const auto& q : p_N) p.push_back(core::MapFrame::NavToLocalEnu(q));
-      return p;
-    };
+  // The ray casting of each scan is done once, in parallel over the scans; its
+  // updates then go, in time order, to the vehicle's map and to the merged map
+  // (different trees, so the two fill in parallel).
+  std::vector<estimation::ScanUpdate> updates(results.size());
+  core::ParallelFor(results.size(), [&](std::size_t i) {
+    std::vector<Eigen::Vector3d> p;
+    p.reserve(results[i].points_N.size());
+    for (const auto& q : results[i].points_N) p.push_back(core::MapFrame::NavToLocalEnu(q));
+    updates[i] = maps.back().ComputeUpdate(core::MapFrame::NavToLocalEnu(results[i].origin_N), p, false);
+  });
+  core::ParallelFor(2, [&](std::size_t which) {
     for (std::size_t i = 0; i < results.size(); ++i) {
-      if (m < w.vehicles.size() && jobs[begin + i].vehicle != m) continue;
-      maps[m].InsertScan(core::MapFrame::NavToLocalEnu(results[i].origin_N), to_enu(results[i].points_N));
+      maps[which == 0 ? jobs[begin + i].vehicle : maps.size() - 1].Apply(updates[i]);
     }
   });
-  map_dirty = true;
   timer.Lap("mapping");
   for (std::size_t i = 0; i < results.size(); ++i) {
     const ScanJob& job = jobs[begin + i];
@@ -179,11 +179,7 @@ const std::vector<Eigen::Vector3d>& Simulation::cloud_N(std::size_t vehicle) con
 }
 const std::vector<std::vector<LatestScan>>& Simulation::latest_scans() const { return s_->latest; }
 
-const estimation::OccupancyMapper& Simulation::merged_map() {
-  if (s_->map_dirty) s_->maps.back().Finish();
-  s_->map_dirty = false;
-  return s_->maps.back();
-}
+const estimation::OccupancyMapper& Simulation::merged_map() const { return s_->maps.back(); }
 
 void Simulation::WriteOutputs() {
   if (!s_->streams) throw std::logic_error("Simulation::WriteOutputs without an output folder");
@@ -216,7 +212,6 @@ void Simulation::State::Write() {
     const ColouredCloud cloud{&s.cloud_N, KindColour(vi.kind)};
     WriteCloudPly((out / "clouds" / (vi.name + ".ply")).string(), w.frame, {cloud});
     merged.push_back(cloud);
-    maps[v].Finish();
     maps[v].WriteBinary((out / "maps" / (vi.name + ".bt")).string());
     WriteTum((out / "trajectories" / (vi.name + "_truth.tum")).string(), w.frame, vi.truth);
 
@@ -265,7 +260,6 @@ void Simulation::State::Write() {
   timer.Lap("evaluation");
 
   WriteCloudPly((out / "clouds" / "merged.ply").string(), w.frame, merged);
-  maps.back().Finish();
   maps.back().WriteBinary((out / "maps" / "merged.bt").string());
   summary["merged_map_occupied_voxels"] = maps.back().occupied_leaf_count();
   terrain::WriteDem(*w.grid, (out / "truth" / "terrain.tif").string());

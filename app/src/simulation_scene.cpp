@@ -106,12 +106,15 @@ void SimulationScene::Update(Simulation& sim, double voxel_period_s) {
 
   const double t_s = core::ToSeconds(t);
   if (graph_.layers().has(render::Layer::kOctomap) && t_s - voxels_at_s_ >= voxel_period_s) {
-    const octomap::OcTree& tree = sim.merged_map().tree();
+    const estimation::OccupancyMapper& map = sim.merged_map();
     std::vector<render::Voxel> voxels;
-    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-      if (!tree.isNodeOccupied(*it)) continue;
-      const octomap::point3d c = it.getCoordinate();
-      voxels.push_back({Eigen::Vector3f(c.x(), c.y(), c.z()), static_cast<float>(it.getSize())});
+    for (const auto& [index, tree] : map.tiles()) {
+      const Eigen::Vector3f o = map.tile_origin(index).cast<float>();
+      for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
+        if (!tree->isNodeOccupied(*it)) continue;
+        const octomap::point3d c = it.getCoordinate();
+        voxels.push_back({o + Eigen::Vector3f(c.x(), c.y(), c.z()), static_cast<float>(it.getSize())});
+      }
     }
     graph_.SetVoxels(voxels);
     voxels_at_s_ = t_s;

@@ -47,6 +47,12 @@ struct BenchPhysicsOptions {
 /// `marssim bench physics`: 4 UGVs and 2 UAVs on Mars terrain, no sensors; prints the real-time factor.
 void BenchPhysics(const BenchPhysicsOptions& options);
 
+struct BenchMappingOptions {
+  double seconds = 10.0;  // of recorded scans per scanner
+};
+/// `marssim bench mapping`: plain OcTree::insertPointCloud against the mapper, same scans; rates, ratio, tree check.
+void BenchMapping(const BenchMappingOptions& options);
+
 struct RunCommandOptions {
   std::string scene;
   std::string out;

@@ -42,8 +42,7 @@ class Simulation {
   const std::vector<Eigen::Vector3d>& cloud_N(std::size_t vehicle) const;
   /// [vehicle][laser]
   const std::vector<std::vector<LatestScan>>& latest_scans() const;
-  /// The merged map with its inner nodes up to date.
-  const estimation::OccupancyMapper& merged_map();
+  const estimation::OccupancyMapper& merged_map() const;
 
   /// Clouds, maps, trajectories, truth and summary.json (docs/outputs.md);
   /// advances to the end first.

@@ -1,0 +1,153 @@
+// `marssim bench mapping`: OctoMap's plain insertPointCloud against the
+// mapper's exact fast path, on the same simulated scans, with the trees compared.
+#include <octomap/OcTree.h>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <iostream>
+#include <sstream>
+
+#include "marssim/app/commands.hpp"
+#include "marssim/app/world.hpp"
+#include "marssim/core/error.hpp"
+#include "marssim/core/parallel.hpp"
+#include "marssim/core/rotation.hpp"
+#include "marssim/estimation/occupancy_mapper.hpp"
+#include "marssim/estimation/scan_projection.hpp"
+#include "marssim/sensors/laser_mount.hpp"
+#include "marssim/sensors/utm30lx.hpp"
+#include "marssim/terrain/procedural.hpp"
+
+namespace marssim::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct RecordedScan {
+  Eigen::Vector3d origin;                // local ENU (the mapper's frame)
+  std::vector<Eigen::Vector3d> points;
+};
+
+/// Scans of one UTM-30LX over `seconds`: on a UGV's turret (4 s per
+/// revolution, 0.5 m/s) or a UAV's vertical mount (10 m up, 2 m/s).
+std::vector<RecordedScan> Record(const terrain::RayScene& scene, const terrain::HeightGrid& grid,
+                                 const core::MapFrame& frame, bool turret, double seconds) {
+  const sensors::LaserMount mount = turret ? sensors::LaserMount::Turret(sensors::UgvTurret({0, 0, -0.2}, 0.25, 4.0))
+                                           : sensors::LaserMount::Fixed(sensors::UavVerticalMount({0, 0, 0.1}));
+  sensors::Utm30lxConfig config;
+  const sensors::Utm30lx laser(config);
+  const double speed = turret ? 0.5 : 2.0, height = turret ? 0.5 : 10.0;
+  const Eigen::Vector3d start = frame.origin_M() - Eigen::Vector3d(0.5 * speed * seconds, 0, 0);
+  auto X_NB = [&](core::Time t) {
+    const Eigen::Vector3d p = start + Eigen::Vector3d(speed * core::ToSeconds(t), 0, 0);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = core::RotationFromYawPitchRoll(core::kPi / 2, 0, 0);  // heading east
+    X.translation() = frame.ToNav(Eigen::Vector3d(p.x(), p.y(), grid.ElevationAt(p.x(), p.y()).value_or(0) + height));
+    return X;
+  };
+  std::vector<RecordedScan> scans;
+  terrain::RayBatch rays;
+  for (core::Time t = 0; t + sensors::kUtmScanPeriod <= core::FromSeconds(seconds); t += sensors::kUtmScanPeriod) {
+    const core::PoseTrack track =
+        core::PoseTrack::Sample(t, sensors::kUtmScanPeriod / 16, 16, [&](core::Time ti) { return X_NB(ti) * mount.X_BL(ti); });
+    core::RandomStream rng = core::RandomStream::Derive(1, turret ? "ugv" : "uav", "bench", scans.size());
+    comm::LaserScan scan;
+    laser.Simulate(scene, track, t, rng, rays, &scan, nullptr);
+    std::vector<Eigen::Vector3d> p_N;
+    estimation::ProjectScan(scan, track, &p_N);
+    RecordedScan r{core::MapFrame::NavToLocalEnu(track.At(t).translation()), {}};
+    for (const auto& p : p_N) r.points.push_back(core::MapFrame::NavToLocalEnu(p));
+    scans.push_back(std::move(r));
+  }
+  return scans;
+}
+
+std::string Serialised(const octomap::OcTree& tree) {
+  std::stringstream s;
+  tree.writeData(s);
+  return s.str();
+}
+
+nlohmann::ordered_json Compare(const std::vector<RecordedScan>& scans, const estimation::OccupancyMapConfig& config) {
+  std::size_t points = 0;
+  octomap::OcTree plain(config.resolution_m);
+  plain.setProbHit(config.prob_hit);
+  plain.setProbMiss(config.prob_miss);
+  plain.setClampingThresMin(config.clamp_min);
+  plain.setClampingThresMax(config.clamp_max);
+  auto t = Clock::now();
+  for (const RecordedScan& s : scans) {
+    octomap::Pointcloud cloud;
+    for (const auto& p : s.points) cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    points += s.points.size();
+    const Eigen::Vector3f o = s.origin.cast<float>();
+    plain.insertPointCloud(cloud, octomap::point3d(o.x(), o.y(), o.z()), config.max_range_m, false, false);
+  }
+  const double plain_s = Since(t);
+  nlohmann::ordered_json j;
+  j["scans"] = scans.size();
+  j["points"] = points;
+  j["plain_insert_s"] = plain_s;
+  j["plain_points_per_s"] = points / plain_s;
+  // As a run maps: the scans of each simulated second cast in parallel, then applied in order.
+  for (const bool parallel : {false, true}) {
+    estimation::OccupancyMapper fast(config);
+    t = Clock::now();
+    constexpr std::size_t kBatch = 40;
+    for (std::size_t b = 0; b < scans.size(); b += kBatch) {
+      std::vector<estimation::ScanUpdate> updates(std::min(kBatch, scans.size() - b));
+      auto cast = [&](std::size_t i) { updates[i] = fast.ComputeUpdate(scans[b + i].origin, scans[b + i].points, false); };
+      if (parallel) {
+        core::ParallelFor(updates.size(), cast);
+      } else {
+        for (std::size_t i = 0; i < updates.size(); ++i) cast(i);
+      }
+      for (const auto& u : updates) fast.Apply(u);
+    }
+    const double fast_s = Since(t);
+    const std::string tag = parallel ? "fast_" + std::to_string(core::WorkerCount()) + "_threads" : "fast_1_thread";
+    j[tag + "_s"] = fast_s;
+    j[tag + "_points_per_s"] = points / fast_s;
+    j[tag + "_speedup"] = plain_s / fast_s;
+    j[tag + "_identical_tree"] = fast.tree() == plain && Serialised(fast.tree()) == Serialised(plain);
+  }
+  j["tree_nodes"] = plain.size();
+  return j;
+}
+
+}  // namespace
+
+void BenchMapping(const BenchMappingOptions& o) {
+  if (!(o.seconds >= 0.1 && o.seconds <= 600.0)) throw core::InputError("--seconds must be in [0.1, 600]");
+  terrain::TerrainGeneration g;
+  g.size_x_m = g.size_y_m = 200.0;
+  g.resolution_m = 0.2;
+  g.detail.seed = 5;
+  g.detail.crater_density_per_km2 = 2000;
+  g.detail.crater_max_diameter_m = 20;
+  g.detail.rock_area_fraction = 0.05;
+  g.detail.roughness_rms_m = 0.04;
+  const terrain::HeightGrid grid = terrain::GenerateTerrain(g);
+  const core::MapFrame frame = FrameForGrid(grid);
+  const terrain::RayScene scene(grid, frame, {});
+  estimation::OccupancyMapConfig config;
+  config.resolution_m = 0.1;
+  config.max_range_m = 30.0;
+  nlohmann::ordered_json j;
+  j["resolution_m"] = config.resolution_m;
+  j["max_range_m"] = config.max_range_m;
+  j["threads"] = core::WorkerCount();
+  for (const bool turret : {true, false}) {
+    const auto scans = Record(scene, grid, frame, turret, o.seconds);
+    const nlohmann::ordered_json r = Compare(scans, config);
+    std::cerr << (turret ? "turret sweep" : "vertical UAV scan") << ": plain " << r["plain_points_per_s"].get<double>() / 1e6
+              << " Mpoints/s, fast " << r["fast_" + std::to_string(core::WorkerCount()) + "_threads_speedup"].get<double>()
+              << "x\n";
+    j[turret ? "ugv_turret" : "uav_vertical"] = r;
+  }
+  std::cout << j.dump() << std::endl;
+}
+
+}  // namespace marssim::app

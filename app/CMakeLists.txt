@@ -28,6 +28,12 @@ target_include_directories(marssim_offscreen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 
 add_executable(marssim src/main.cpp)
 target_link_libraries(marssim PRIVATE PkgConfig::OSMESA marssim::offscreen CLI11::CLI11)
+# jemalloc: OctoMap news every 16-byte tree node; glibc's malloc spends as much
+# again per node on its chunk header, jemalloc's size classes do not. On the
+# 6-vehicle scene: 3.1 GB -> 2.0 GB peak RSS, 55 s -> 43 s (README). ASan brings its own allocator.
+if(NOT MARSSIM_SANITIZE)
+  target_link_libraries(marssim PRIVATE PkgConfig::JEMALLOC)
+endif()
 
 add_executable(marssim-view render/src/view_main.cpp)
 target_link_libraries(marssim-view PRIVATE marssim::app CLI11::CLI11)

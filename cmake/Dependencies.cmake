@@ -11,6 +11,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Debian's BulletConfig.cmake carries relative include paths; its pkg-config file is right.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet>=3.24)
+pkg_check_modules(JEMALLOC REQUIRED IMPORTED_TARGET jemalloc)
 if(MARSSIM_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

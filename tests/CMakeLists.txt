@@ -67,7 +67,7 @@ endforeach()
 foreach(t scan_projection occupancy_mapper)
   marssim_test(estimation_${t}_test SOURCES estimation/${t}_test.cpp LIBS marssim::estimation)
 endforeach()
-foreach(t scene_config evaluation cli render_cli probe terrain_info sensor_commands)
+foreach(t scene_config evaluation outputs cli render_cli probe terrain_info sensor_commands)
   marssim_test(app_${t}_test SOURCES app/${t}_test.cpp LIBS marssim::app)
 endforeach()
 # Rendering: pure parsers, then scene graphs drawn off-screen (no DISPLAY, Mesa's llvmpipe).
@@ -88,6 +88,7 @@ marssim_test(scenario_vw_bus_test WHOLE SOURCES scenarios/vw_bus_test.cpp LIBS m
 marssim_test(scenario_vw_bus_render_test WHOLE SOURCES scenarios/vw_bus_render_test.cpp
              LIBS PkgConfig::OSMESA marssim::offscreen marssim_image_support)
 marssim_test(scenario_mars_default_test WHOLE SOURCES scenarios/mars_default_test.cpp LIBS marssim::app)
+marssim_test(scenario_ares4_far_test WHOLE SOURCES scenarios/ares4_far_test.cpp LIBS marssim::app)
 
 # The rover's code must not reach for simulator libraries, in its link closure
 # (cmake/CheckEstimationDependencies.cmake) nor in its includes (this test).

@@ -116,6 +116,107 @@ ErrorStats Summarise(const std::vector<float>& values) {
   return s;
 }
 
+namespace {
+
+constexpr double kMinBin_m = 1e-6, kBinGrowth = 1.001;
+const double kLogGrowth = std::log(kBinGrowth);
+const std::size_t kBins = static_cast<std::size_t>(std::ceil(std::log(10.0 / kMinBin_m) / std::log(kBinGrowth))) + 1;
+
+std::size_t BinOf(double v) {
+  if (v <= kMinBin_m) return 0;
+  return std::min(kBins - 1, static_cast<std::size_t>(std::log(v / kMinBin_m) / kLogGrowth) + 1);
+}
+
+using Cell = std::array<std::int64_t, 3>;
+
+Cell CellOf(const Eigen::Vector3d& p, double cell) {
+  return {static_cast<std::int64_t>(std::floor(p.x() / cell)), static_cast<std::int64_t>(std::floor(p.y() / cell)),
+          static_cast<std::int64_t>(std::floor(p.z() / cell))};
+}
+
+/// 21 bits per axis (a hash key: cells 2^21 apart share one, which only costs a lookup).
+std::uint64_t CellKey(const Cell& c) {
+  return (static_cast<std::uint64_t>(c[0]) & 0x1fffff) | ((static_cast<std::uint64_t>(c[1]) & 0x1fffff) << 21) |
+         ((static_cast<std::uint64_t>(c[2]) & 0x1fffff) << 42);
+}
+
+}  // namespace
+
+StreamingErrorStats::StreamingErrorStats() : bins_(kBins, 0) {}
+
+void StreamingErrorStats::Add(const std::vector<float>& values) {
+  for (const float v : values) {
+    if (!std::isfinite(v)) continue;
+    ++count_;
+    sum_ += v;
+    sum2_ += static_cast<double>(v) * v;
+    ++bins_[BinOf(std::abs(v))];
+  }
+}
+
+ErrorStats StreamingErrorStats::Stats() const {
+  ErrorStats s;
+  s.count = count_;
+  if (count_ == 0) return s;
+  s.rms_m = std::sqrt(sum2_ / static_cast<double>(count_));
+  s.mean_m = sum_ / static_cast<double>(count_);
+  // The bin holding the same rank as Summarise's nth_element; its upper edge.
+  const std::size_t k = std::min(count_ - 1, static_cast<std::size_t>(0.95 * static_cast<double>(count_)));
+  std::size_t seen = 0, b = 0;
+  for (; b < kBins; ++b) {
+    seen += bins_[b];
+    if (seen > k) break;
+  }
+  s.p95_m = b == 0 ? kMinBin_m : kMinBin_m * std::pow(kBinGrowth, static_cast<double>(b));
+  return s;
+}
+
+CloudSample::CloudSample(double cell_m, int per_cell, std::size_t max_points)
+    : cell_m_(cell_m), per_cell_(per_cell), max_points_(max_points),
+      min_(Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity())),
+      max_(Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity())) {}
+
+void CloudSample::Add(const std::vector<Eigen::Vector3d>& points_N) {
+  offered_ += points_N.size();
+  for (const Eigen::Vector3d& p : points_N) {
+    if (points_.size() >= max_points_) return;
+    std::uint16_t& n = cells_[CellKey(CellOf(p, cell_m_))];
+    if (n >= per_cell_) continue;
+    ++n;
+    points_.push_back(p);
+    min_ = min_.cwiseMin(p);
+    max_ = max_.cwiseMax(p);
+  }
+}
+
+bool BoundsMeet(const CloudSample& a, const CloudSample& b, double radius_m) {
+  if (a.points().empty() || b.points().empty()) return false;
+  return ((a.min().array() - radius_m) <= b.max().array()).all() && ((b.min().array() - radius_m) <= a.max().array()).all();
+}
+
+std::array<std::vector<Eigen::Vector3d>, 2> OverlappingParts(const std::vector<Eigen::Vector3d>& a,
+                                                             const std::vector<Eigen::Vector3d>& b, double radius_m) {
+  const double cell = std::max(radius_m, 0.5);
+  auto cells_of = [&](const std::vector<Eigen::Vector3d>& c) {
+    std::unordered_set<std::uint64_t> s;
+    for (const auto& p : c) s.insert(CellKey(CellOf(p, cell)));
+    return s;
+  };
+  auto near = [&](const std::vector<Eigen::Vector3d>& from, const std::unordered_set<std::uint64_t>& cells) {
+    std::vector<Eigen::Vector3d> out;
+    for (const auto& p : from) {
+      const Cell c = CellOf(p, cell);
+      bool hit = false;
+      for (int dx = -1; dx <= 1 && !hit; ++dx)
+        for (int dy = -1; dy <= 1 && !hit; ++dy)
+          for (int dz = -1; dz <= 1 && !hit; ++dz) hit = cells.count(CellKey({c[0] + dx, c[1] + dy, c[2] + dz})) > 0;
+      if (hit) out.push_back(p);
+    }
+    return out;
+  };
+  return {near(a, cells_of(b)), near(b, cells_of(a))};
+}
+
 ErrorStats CloudAgreement(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
                           double radius_m, int min_neighbours) {
   std::vector<float> d = PlaneDistances(a, b, radius_m, min_neighbours);

@@ -26,6 +26,12 @@ void ProgressLine::Update(const char* phase, double done_s, double total_s, doub
   std::fflush(stderr);
 }
 
+void ProgressLine::Update(const char* phase, double done, double total, double wall_s, const char* unit) const {
+  if (!enabled_) return;
+  std::fprintf(stderr, "\r[marssim] %s %.0f / %.0f %s  wall %.1f s                    ", phase, done, total, unit, wall_s);
+  std::fflush(stderr);
+}
+
 void ProgressLine::Done() const {
   if (enabled_) std::fprintf(stderr, "\n");
 }
@@ -37,26 +43,41 @@ std::array<std::uint8_t, 3> KindColour(const std::string& kind) {
 }
 
 void WriteCloudPly(const std::string& path, const core::MapFrame& frame, const std::vector<ColouredCloud>& clouds) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw core::InputError(path + ": cannot write");
-  std::size_t n = 0;
-  for (const auto& c : clouds) n += c.points_N->size();
-  out << "ply\nformat binary_little_endian 1.0\ncomment marssim point cloud, map coordinates\n"
-      << "element vertex " << n << "\nproperty double x\nproperty double y\nproperty double z\n"
-      << "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
-  std::vector<char> buffer;
-  for (const auto& c : clouds) {
-    buffer.resize(c.points_N->size() * 27);
-    char* b = buffer.data();
-    for (const auto& p_N : *c.points_N) {
-      const Eigen::Vector3d p_M = frame.ToMap(p_N);
-      std::memcpy(b, p_M.data(), 24);
-      std::memcpy(b + 24, c.rgb.data(), 3);
-      b += 27;
-    }
-    out.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+  PlyStream out(path, frame);
+  for (const auto& c : clouds) out.Append(*c.points_N, c.rgb);
+  out.Close();
+}
+
+PlyStream::PlyStream(const std::string& path, const core::MapFrame& frame)
+    : path_(path), frame_(frame), file_(CreateOutputFile(path)) {
+  std::fputs("ply\nformat binary_little_endian 1.0\ncomment marssim point cloud, map coordinates\nelement vertex ",
+             file_.get());
+  count_offset_ = std::ftell(file_.get());
+  std::fputs("00000000000000000000\nproperty double x\nproperty double y\nproperty double z\n"
+             "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n",
+             file_.get());
+}
+
+void PlyStream::Append(const std::vector<Eigen::Vector3d>& points_N, const std::array<std::uint8_t, 3>& rgb) {
+  buffer_.resize(points_N.size() * 27);
+  char* b = buffer_.data();
+  for (const auto& p_N : points_N) {
+    const Eigen::Vector3d p_M = frame_.ToMap(p_N);
+    std::memcpy(b, p_M.data(), 24);
+    std::memcpy(b + 24, rgb.data(), 3);
+    b += 27;
   }
-  if (!out) throw core::InputError(path + ": write failed");
+  std::fwrite(buffer_.data(), 1, buffer_.size(), file_.get());
+  count_ += points_N.size();
+}
+
+void PlyStream::Close() {
+  if (!file_) return;
+  char digits[24];
+  std::snprintf(digits, sizeof digits, "%020zu", count_);
+  const bool ok = std::fseek(file_.get(), count_offset_, SEEK_SET) == 0 && std::fputs(digits, file_.get()) >= 0 &&
+                  std::ferror(file_.get()) == 0;
+  if (std::fclose(file_.release()) != 0 || !ok) throw core::InputError(path_ + ": write failed");
 }
 
 void WriteTum(const std::string& path, const core::MapFrame& frame, const vehicles::ScriptedTrajectory& truth) {

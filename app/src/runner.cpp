@@ -29,12 +29,14 @@ namespace fs = std::filesystem;
 
 constexpr Time kChunk = core::kNanosecondsPerSecond;  // sim time simulated per parallel batch
 
-/// What a run has gathered for one vehicle so far.
+/// What a run has gathered for one vehicle so far. Its cloud streams to disk;
+/// only a bounded sample of it stays, for the overlap evaluator and viewers.
 struct VehicleState {
-  std::vector<Eigen::Vector3d> cloud_N;
-  std::vector<Eigen::Vector3f> normals_N;
-  std::vector<std::uint32_t> surfaces;
-  std::size_t scans = 0;
+  explicit VehicleState(const EvaluationConfig& e) : sample(e.sample_cell_m, e.sample_points_per_cell, e.sample_max_points) {}
+  std::unique_ptr<PlyStream> cloud;
+  CloudSample sample;
+  StreamingErrorStats surface, on_terrain, on_meshes;
+  std::size_t scans = 0, points = 0;
 };
 
 /// Wall time spent per phase, for summary.json.
@@ -91,6 +93,7 @@ struct Simulation::State {
   std::size_t next_job = 0;
   Time now = 0;
   std::vector<VehicleState> gathered;  // per vehicle
+  std::unique_ptr<PlyStream> merged_cloud;
   std::vector<std::vector<LatestScan>> latest;
   // Map k < vehicles is that vehicle's own; the last one merges every scan.
   std::vector<estimation::OccupancyMapper> maps;
@@ -102,11 +105,12 @@ struct Simulation::State {
   double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); }
   void SimulateChunk(std::size_t begin, std::size_t end);
   void Write();
+  nlohmann::ordered_json Overlaps();
 };
 
 Simulation::Simulation(const World& w, const std::string& out_dir, bool progress) : s_(std::make_unique<State>(w)) {
   s_->jobs = PlanScans(w);
-  s_->gathered.resize(w.vehicles.size());
+  for (std::size_t v = 0; v < w.vehicles.size(); ++v) s_->gathered.emplace_back(w.config.evaluation);
   for (const VehicleInstance& v : w.vehicles) s_->latest.emplace_back(v.lasers.size());
   for (std::size_t k = 0; k <= w.vehicles.size(); ++k) s_->maps.emplace_back(w.config.mapping);
   s_->progress = std::make_unique<ProgressLine>(progress);
@@ -114,6 +118,10 @@ Simulation::Simulation(const World& w, const std::string& out_dir, bool progress
     MakeDirs(out_dir);
     s_->out = out_dir;
     s_->streams = std::make_unique<ScanStreams>(w, s_->out);
+    for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
+      s_->gathered[v].cloud = std::make_unique<PlyStream>((s_->out / "clouds" / (w.vehicles[v].name + ".ply")).string(), w.frame);
+    }
+    s_->merged_cloud = std::make_unique<PlyStream>((s_->out / "clouds" / "merged.ply").string(), w.frame);
   }
 }
 
@@ -136,7 +144,11 @@ void Simulation::AdvanceTo(Time t) {
 
 void Simulation::State::SimulateChunk(std::size_t begin, std::size_t end) {
   std::vector<ScanOutput> results(end - begin);
-  core::ParallelFor(results.size(), [&](std::size_t i) { results[i] = SimulateScan(w, jobs[begin + i]); });
+  std::vector<std::vector<float>> distances(end - begin);
+  core::ParallelFor(results.size(), [&](std::size_t i) {
+    results[i] = SimulateScan(w, jobs[begin + i]);
+    if (streams) distances[i] = SurfaceDistances(*w.scene, results[i].points_N, results[i].normals_N);
+  });
   timer.Lap("lasers");
   // The ray casting of each scan is done once, in parallel over the scans; its
   // updates then go, in time order, to the vehicle's map and to the merged map
@@ -158,16 +170,28 @@ void Simulation::State::SimulateChunk(std::size_t begin, std::size_t end) {
     const ScanJob& job = jobs[begin + i];
     VehicleState& v = gathered[job.vehicle];
     ScanOutput& r = results[i];
-    if (streams) streams->Write(w, job, r);
-    v.cloud_N.insert(v.cloud_N.end(), r.points_N.begin(), r.points_N.end());
-    v.normals_N.insert(v.normals_N.end(), r.normals_N.begin(), r.normals_N.end());
-    v.surfaces.insert(v.surfaces.end(), r.surfaces.begin(), r.surfaces.end());
+    if (streams) {
+      streams->Write(w, job, r);
+      const auto rgb = KindColour(w.vehicles[job.vehicle].kind);
+      v.cloud->Append(r.points_N, rgb);
+      merged_cloud->Append(r.points_N, rgb);
+      v.surface.Add(distances[i]);
+      std::vector<float> terrain_part, mesh_part;
+      for (std::size_t k = 0; k < distances[i].size(); ++k) {
+        (terrain::RayScene::IsTerrain(r.surfaces[k]) ? terrain_part : mesh_part).push_back(distances[i][k]);
+      }
+      v.on_terrain.Add(terrain_part);
+      v.on_meshes.Add(mesh_part);
+    }
+    v.sample.Add(r.points_N);
+    v.points += r.points_N.size();
     ++v.scans;
     LatestScan& latest_scan = latest[job.vehicle][job.laser];
     latest_scan.t_first = job.t_first;
     latest_scan.origin_N = r.origin_N;
     latest_scan.points_N = std::move(r.points_N);
   }
+  timer.Lap("writing");
 }
 
 Time Simulation::time() const { return s_->now; }
@@ -175,7 +199,7 @@ Time Simulation::end() const { return core::FromSeconds(s_->w.config.duration_s)
 double Simulation::wall_s() const { return s_->wall(); }
 const World& Simulation::world() const { return s_->w; }
 const std::vector<Eigen::Vector3d>& Simulation::cloud_N(std::size_t vehicle) const {
-  return s_->gathered.at(vehicle).cloud_N;
+  return s_->gathered.at(vehicle).sample.points();
 }
 const std::vector<std::vector<LatestScan>>& Simulation::latest_scans() const { return s_->latest; }
 
@@ -204,33 +228,25 @@ void Simulation::State::Write() {
   summary["latitude_deg"] = core::RadToDeg(w.latitude_rad);
   summary["latitude_from_crs"] = w.latitude_known;
 
-  std::vector<ColouredCloud> merged;
   nlohmann::ordered_json vehicles = nlohmann::ordered_json::array();
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
     const VehicleInstance& vi = w.vehicles[v];
-    const VehicleState& s = gathered[v];
-    const ColouredCloud cloud{&s.cloud_N, KindColour(vi.kind)};
-    WriteCloudPly((out / "clouds" / (vi.name + ".ply")).string(), w.frame, {cloud});
-    merged.push_back(cloud);
+    VehicleState& s = gathered[v];
+    s.cloud->Close();
     maps[v].WriteBinary((out / "maps" / (vi.name + ".bt")).string());
     WriteTum((out / "trajectories" / (vi.name + "_truth.tum")).string(), w.frame, vi.truth);
-
-    timer.Lap("writing");
-    const std::vector<float> d = SurfaceDistances(*w.scene, s.cloud_N, s.normals_N);
-    std::vector<float> on_terrain, on_meshes;
-    for (std::size_t k = 0; k < d.size(); ++k) {
-      (terrain::RayScene::IsTerrain(s.surfaces[k]) ? on_terrain : on_meshes).push_back(d[k]);
-    }
     nlohmann::ordered_json j;
     j["name"] = vi.name;
     j["kind"] = vi.kind;
     j["scans"] = s.scans;
-    j["points"] = s.cloud_N.size();
+    j["points"] = s.points;
     j["distance_travelled_m"] = vi.truth.PathLength();
-    j["surface_distance"] = StatsJson(Summarise(d));
-    j["surface_distance_terrain"] = StatsJson(Summarise(on_terrain));
-    j["surface_distance_meshes"] = StatsJson(Summarise(on_meshes));
+    j["surface_distance"] = StatsJson(s.surface.Stats());
+    j["surface_distance_terrain"] = StatsJson(s.on_terrain.Stats());
+    j["surface_distance_meshes"] = StatsJson(s.on_meshes.Stats());
     j["map_occupied_voxels"] = maps[v].occupied_leaf_count();
+    j["map_tiles"] = maps[v].tiles().size();
+    j["evaluation_sample_points"] = s.sample.points().size();
     if (vi.physics) {
       j["mission_complete"] = vi.physics->mission_complete;
       j["cross_track_rms_m"] = vi.physics->cross_track_rms_m;
@@ -239,27 +255,14 @@ void Simulation::State::Write() {
       WriteStates((out / "states" / (vi.name + ".csv")).string(), *vi.physics);
     }
     vehicles.push_back(j);
-    timer.Lap("evaluation");
+    progress->Update("writing", static_cast<double>(v + 1), static_cast<double>(w.vehicles.size()), wall(), "vehicles");
   }
   summary["vehicles"] = vehicles;
-
-  nlohmann::ordered_json overlaps = nlohmann::ordered_json::array();
-  for (std::size_t a = 0; a < w.vehicles.size(); ++a) {
-    for (std::size_t b = a + 1; b < w.vehicles.size(); ++b) {
-      const ErrorStats s = CloudAgreement(gathered[a].cloud_N, gathered[b].cloud_N, w.config.evaluation.overlap_radius_m,
-                                          w.config.evaluation.overlap_min_neighbours);
-      overlaps.push_back({{"a", w.vehicles[a].name},
-                          {"b", w.vehicles[b].name},
-                          {"radius_m", w.config.evaluation.overlap_radius_m},
-                          {"points", s.count},
-                          {"rms_m", s.rms_m},
-                          {"p95_m", s.p95_m}});
-    }
-  }
-  summary["cloud_overlaps"] = overlaps;
+  timer.Lap("writing");
+  summary["cloud_overlaps"] = Overlaps();
   timer.Lap("evaluation");
 
-  WriteCloudPly((out / "clouds" / "merged.ply").string(), w.frame, merged);
+  merged_cloud->Close();
   maps.back().WriteBinary((out / "maps" / "merged.bt").string());
   summary["merged_map_occupied_voxels"] = maps.back().occupied_leaf_count();
   terrain::WriteDem(*w.grid, (out / "truth" / "terrain.tif").string());
@@ -275,11 +278,48 @@ void Simulation::State::Write() {
   summary["wall_time_s"] = wall();
   summary["real_time_factor"] = w.config.duration_s / std::max(1e-9, wall());
   summary["wall_time_by_phase_s"] = timer.Json();
-  std::ofstream((out / "summary.json").string()) << summary.dump(2) << "\n";
+  // Last, and atomically: a folder without summary.json is visibly incomplete.
+  const fs::path tmp = out / "summary.json.partial";
+  {
+    std::ofstream f(tmp.string());
+    f << summary.dump(2) << "\n";
+    if (!f.flush()) throw core::InputError(tmp.string() + ": cannot write");
+  }
+  fs::rename(tmp, out / "summary.json");
+}
+
+nlohmann::ordered_json Simulation::State::Overlaps() {
+  const EvaluationConfig& e = w.config.evaluation;
+  nlohmann::ordered_json overlaps = nlohmann::ordered_json::array();
+  if (!e.cloud_overlap) return overlaps;
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  for (std::size_t a = 0; a < w.vehicles.size(); ++a) {
+    for (std::size_t b = a + 1; b < w.vehicles.size(); ++b) {
+      if (BoundsMeet(gathered[a].sample, gathered[b].sample, e.overlap_radius_m)) pairs.emplace_back(a, b);
+    }
+  }
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const auto [a, b] = pairs[k];
+    const auto parts = OverlappingParts(gathered[a].sample.points(), gathered[b].sample.points(), e.overlap_radius_m);
+    const ErrorStats s = CloudAgreement(parts[0], parts[1], e.overlap_radius_m, e.overlap_min_neighbours);
+    progress->Update("evaluation", static_cast<double>(k + 1), static_cast<double>(pairs.size()), wall(), "pairs");
+    if (s.count == 0) continue;
+    overlaps.push_back({{"a", w.vehicles[a].name},
+                        {"b", w.vehicles[b].name},
+                        {"radius_m", e.overlap_radius_m},
+                        {"points", s.count},
+                        {"rms_m", s.rms_m},
+                        {"p95_m", s.p95_m}});
+  }
+  return overlaps;
 }
 
 void RunScene(const World& w, const RunOptions& options) {
   Simulation sim(w, options.out_dir, options.progress);
+  RunSimulation(sim, options);
+}
+
+void RunSimulation(Simulation& sim, const RunOptions& options) {
   for (const Time t : options.frame_times) {
     sim.AdvanceTo(t);
     if (options.on_frame) options.on_frame(sim);

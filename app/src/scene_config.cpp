@@ -271,12 +271,22 @@ SceneConfig LoadScene(const std::string& path) {
     s.mapping.max_range_m = m.Real("max_range_m", s.mapping.max_range_m, 0.1, 1000);
     s.mapping.prob_hit = m.Real("prob_hit", s.mapping.prob_hit, 0.51, 0.99);
     s.mapping.prob_miss = m.Real("prob_miss", s.mapping.prob_miss, 0.01, 0.49);
+    try {
+      s.mapping.Validate();  // what the ranges above cannot say: max_range_m within one map tile's reach
+    } catch (const core::InputError& e) {
+      m.Fail("max_range_m", e.what());
+    }
     m.Finish();
   }
   if (r.Has("evaluation")) {
     const YamlReader e = r.Map("evaluation");
-    s.evaluation.overlap_radius_m = e.Real("overlap_radius_m", s.evaluation.overlap_radius_m, 0.01, 10);
-    s.evaluation.overlap_min_neighbours = static_cast<int>(e.Integer("overlap_min_neighbours", 6, 3, 100));
+    EvaluationConfig& c = s.evaluation;
+    c.cloud_overlap = e.Flag("cloud_overlap", c.cloud_overlap);
+    c.overlap_radius_m = e.Real("overlap_radius_m", c.overlap_radius_m, 0.01, 10);
+    c.overlap_min_neighbours = static_cast<int>(e.Integer("overlap_min_neighbours", c.overlap_min_neighbours, 3, 100));
+    c.sample_cell_m = e.Real("sample_cell_m", c.sample_cell_m, 0.005, 10);
+    c.sample_points_per_cell = static_cast<int>(e.Integer("sample_points_per_cell", c.sample_points_per_cell, 1, 65535));
+    c.sample_max_points = static_cast<std::size_t>(e.Integer("sample_max_points", static_cast<std::int64_t>(c.sample_max_points), 1000, 1'000'000'000));
     e.Finish();
   }
   if (r.Has("frames")) s.frames = LoadFrames(r.Map("frames"), s.duration_s);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "marssim/core/random.hpp"
 
@@ -41,6 +42,61 @@ TEST(Evaluation, CloudAgreementMeasuresNoiseAndOffsets) {
   // Clouds 1 m apart do not overlap.
   const ErrorStats far = CloudAgreement(a, plane(1.0, 0.0), 0.1, 6);
   EXPECT_EQ(far.count, 0u);
+}
+
+TEST(Evaluation, StreamingStatsMatchSummariseWithinTheirBinWidth) {
+  core::RandomStream r(9);
+  std::vector<float> all;
+  StreamingErrorStats streaming;
+  for (int batch = 0; batch < 50; ++batch) {
+    std::vector<float> v;
+    for (int k = 0; k < 1000; ++k) v.push_back(static_cast<float>(0.01 * r.Normal() + 0.001));
+    v.push_back(std::numeric_limits<float>::quiet_NaN());
+    all.insert(all.end(), v.begin(), v.end());
+    streaming.Add(v);
+  }
+  const ErrorStats exact = Summarise(all), s = streaming.Stats();
+  EXPECT_EQ(s.count, exact.count);
+  EXPECT_NEAR(s.rms_m, exact.rms_m, 1e-12);
+  EXPECT_NEAR(s.mean_m, exact.mean_m, 1e-12);
+  EXPECT_NEAR(s.p95_m, exact.p95_m, 0.0011 * exact.p95_m);
+  EXPECT_EQ(StreamingErrorStats().Stats().count, 0u);
+}
+
+TEST(Evaluation, CloudSampleCapsEachCellAndTheTotal) {
+  CloudSample sample(0.1, 4, 1000000);
+  std::vector<Eigen::Vector3d> same_cell(100, Eigen::Vector3d(0.05, 0.05, 0.05));
+  sample.Add(same_cell);
+  sample.Add(same_cell);  // a vehicle standing still: the sample does not grow
+  EXPECT_EQ(sample.points().size(), 4u);
+  EXPECT_EQ(sample.offered(), 200u);
+  CloudSample capped(0.01, 1, 1000);
+  std::vector<Eigen::Vector3d> line;
+  for (int k = 0; k < 5000; ++k) line.emplace_back(0.01 * k + 0.005, 0, 0);
+  capped.Add(line);
+  EXPECT_EQ(capped.points().size(), 1000u);
+  EXPECT_DOUBLE_EQ(capped.max().x(), 0.01 * 999 + 0.005);
+}
+
+// The overlap evaluator compares only the parts of two clouds that are near
+// each other; the figures are the ones the whole clouds give.
+TEST(Evaluation, OverlappingPartsGiveTheWholeCloudsFigures) {
+  core::RandomStream r(4);
+  std::vector<Eigen::Vector3d> a, b;
+  for (int k = 0; k < 20000; ++k) a.emplace_back(r.Uniform(0, 10), r.Uniform(0, 3), 0.003 * r.Normal());
+  for (int k = 0; k < 20000; ++k) b.emplace_back(r.Uniform(8, 18), r.Uniform(0, 3), 0.003 * r.Normal());
+  CloudSample sa(0.05, 1000, 1000000), sb(0.05, 1000, 1000000), far(0.05, 1000, 1000000);
+  sa.Add(a);
+  sb.Add(b);
+  far.Add({Eigen::Vector3d(100, 100, 0)});
+  EXPECT_TRUE(BoundsMeet(sa, sb, 0.1));
+  EXPECT_FALSE(BoundsMeet(sa, far, 0.1));
+  const auto parts = OverlappingParts(a, b, 0.1);
+  EXPECT_LT(parts[0].size(), a.size() / 2);
+  const ErrorStats whole = CloudAgreement(a, b, 0.1, 6), part = CloudAgreement(parts[0], parts[1], 0.1, 6);
+  EXPECT_GT(whole.count, 1000u);
+  EXPECT_EQ(part.count, whole.count);
+  EXPECT_DOUBLE_EQ(part.rms_m, whole.rms_m);
 }
 
 }  // namespace marssim::app

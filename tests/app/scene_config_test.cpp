@@ -97,3 +97,17 @@ TEST(SceneConfig, AVehicleThatDrivesOffTheDemIsAReportedFaultNotACrash) {
 }
 
 }  // namespace marssim::app
+
+namespace marssim::app {
+
+// The map's range must fit one OctoMap tile's reach at its resolution: refused
+// at load, naming the key, not deep in the run.
+TEST(SceneConfig, MapRangeBeyondOneTilesReachIsRefused) {
+  const std::string e =
+      ErrorOf(Replace(kMinimal, "duration_s: 1", "duration_s: 1\nmapping: {resolution_m: 0.01, max_range_m: 500}"));
+  EXPECT_NE(e.find("max_range_m"), std::string::npos) << e;
+  EXPECT_NE(e.find("163"), std::string::npos) << e;  // the reach at 1 cm
+  EXPECT_EQ(ErrorOf(Replace(kMinimal, "duration_s: 1", "duration_s: 1\nevaluation: {cloud_overlap: false}")), "");
+}
+
+}  // namespace marssim::app

@@ -18,10 +18,11 @@ void RunCommand(const RunCommandOptions& o) {
   if (o.seed) config.seed = *o.seed;
   const ProgressLine progress(o.progress);
   const auto start = std::chrono::steady_clock::now();
-  const World world = BuildWorld(config, [&](double sim_s) {
+  auto world_owner = std::make_unique<World>(BuildWorld(config, [&](double sim_s) {
     progress.Update("physics", sim_s, config.duration_s,
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  });
+  }));
+  const World& world = *world_owner;
   progress.Done();
   for (const Fault& f : world.faults) {
     std::cerr << "marssim: fault: vehicle '" << f.vehicle << "' at t = " << f.t_s << " s " << f.what << "\n";
@@ -35,10 +36,19 @@ void RunCommand(const RunCommandOptions& o) {
     frames = std::make_unique<render::FrameWriter>(world, *config.frames, (std::filesystem::path(o.out) / "frames").string());
     run.on_frame = [&](Simulation& sim) { frames->Write(sim); };
   }
-  RunScene(world, run);
+  auto sim = std::make_unique<Simulation>(world, run.out_dir, run.progress);
+  RunSimulation(*sim, run);
   std::cout << "wrote " << o.out << " (scene " << config.name << ", seed " << config.seed;
   if (frames) std::cout << ", " << frames->frames_written() << " frames";
-  std::cout << ")\n";
+  std::cout << ")" << std::endl;
+#ifndef MARSSIM_SANITIZE
+  // Every output is written and closed: freeing tens of millions of map nodes
+  // one by one only delays the exit (seconds on a swarm), and the process is
+  // about to end, so the memory goes back to the system with it. The sanitizer
+  // build frees everything, so that LeakSanitizer still checks the run.
+  (void)sim.release();
+  (void)world_owner.release();
+#endif
 }
 
 }  // namespace marssim::app

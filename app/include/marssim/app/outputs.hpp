@@ -24,6 +24,8 @@ class ProgressLine {
   explicit ProgressLine(bool enabled);
   /// "[marssim] <phase> <done> / <total> s  wall <w> s  real-time factor <f>"
   void Update(const char* phase, double done_s, double total_s, double wall_s) const;
+  /// "[marssim] <phase> <done> / <total> <unit>  wall <w> s", for work counted in items.
+  void Update(const char* phase, double done, double total, double wall_s, const char* unit) const;
   void Done() const;
 
  private:
@@ -39,6 +41,25 @@ struct ColouredCloud {
 /// Binary little-endian PLY, double x/y/z in map coordinates plus uchar
 /// red/green/blue (CloudCompare, MeshLab and PDAL read it as is).
 void WriteCloudPly(const std::string& path, const core::MapFrame& frame, const std::vector<ColouredCloud>& clouds);
+
+/// The same PLY written as points arrive, so that a run never holds its clouds:
+/// the header's vertex count is a zero-padded placeholder patched by Close().
+class PlyStream {
+ public:
+  PlyStream(const std::string& path, const core::MapFrame& frame);
+  void Append(const std::vector<Eigen::Vector3d>& points_N, const std::array<std::uint8_t, 3>& rgb);
+  /// Patches the count and closes; an InputError naming the file when a write failed.
+  void Close();
+  std::size_t count() const { return count_; }
+
+ private:
+  std::string path_;
+  core::MapFrame frame_;
+  OutputFile file_;
+  long count_offset_ = 0;
+  std::size_t count_ = 0;
+  std::vector<char> buffer_;
+};
 
 /// TUM trajectory format (`t x y z qx qy qz qw`, as evo reads it): position of B
 /// in map coordinates, orientation R_MB = R_MN·R_NB as a unit quaternion.

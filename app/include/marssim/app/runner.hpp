@@ -64,5 +64,7 @@ struct RunOptions {
 /// Runs a world headless and writes every output of docs/outputs.md under
 /// out_dir. The seed is the world's (the CLI's --seed overrides the scene's).
 void RunScene(const World& world, const RunOptions& options);
+/// The same on a Simulation the caller owns (made with options.out_dir and options.progress).
+void RunSimulation(Simulation& sim, const RunOptions& options);
 
 }  // namespace marssim::app

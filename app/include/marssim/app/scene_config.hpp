@@ -104,8 +104,13 @@ struct VehicleConfig {
 };
 
 struct EvaluationConfig {
+  bool cloud_overlap = true;        // compare every pair of clouds that meet in space
   double overlap_radius_m = 0.10;   // neighbours within this radius define "overlap"
   int overlap_min_neighbours = 6;
+  // The bounded sample of each cloud the overlap evaluator (and a viewer) keeps.
+  double sample_cell_m = 0.05;
+  int sample_points_per_cell = 16;
+  std::size_t sample_max_points = 20'000'000;
 };
 
 struct SceneConfig {

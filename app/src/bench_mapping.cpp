@@ -121,6 +121,9 @@ nlohmann::ordered_json Compare(const std::vector<RecordedScan>& scans, const est
 
 void BenchMapping(const BenchMappingOptions& o) {
   if (!(o.seconds >= 0.1 && o.seconds <= 600.0)) throw core::InputError("--seconds must be in [0.1, 600]");
+  if (o.scanner != "both" && o.scanner != "turret" && o.scanner != "uav") {
+    throw core::InputError("--scanner must be turret, uav or both, got '" + o.scanner + "'");
+  }
   terrain::TerrainGeneration g;
   g.size_x_m = g.size_y_m = 200.0;
   g.resolution_m = 0.2;
@@ -140,6 +143,7 @@ void BenchMapping(const BenchMappingOptions& o) {
   j["max_range_m"] = config.max_range_m;
   j["threads"] = core::WorkerCount();
   for (const bool turret : {true, false}) {
+    if (o.scanner != "both" && (o.scanner == "turret") != turret) continue;
     const auto scans = Record(scene, grid, frame, turret, o.seconds);
     const nlohmann::ordered_json r = Compare(scans, config);
     std::cerr << (turret ? "turret sweep" : "vertical UAV scan") << ": plain " << r["plain_points_per_s"].get<double>() / 1e6

@@ -117,6 +117,8 @@ void AddBench(CLI::App& app, Cli& cli) {
   p->callback([&] { BenchPhysics(cli.bench_physics); });
   auto* m = b->add_subcommand("mapping", "OctoMap insertPointCloud vs the mapper's fast path on the same scans; trees compared");
   m->add_option("--seconds", cli.bench_mapping.seconds, "Seconds of scans per scanner (a turret sweep, a vertical UAV scan)");
+  m->add_option("--scanner", cli.bench_mapping.scanner, "turret (a UGV's turret sweep), uav (a vertical UAV scan) or both")
+      ->capture_default_str();
   m->callback([&] { BenchMapping(cli.bench_mapping); });
   auto* g = b->add_subcommand("render", "Off-screen frame times of a large DEM with Mesa's software renderer");
   auto* gdem = g->add_option("--dem", cli.bench_render.dem, "DEM file (default: a generated one)");

@@ -266,9 +266,11 @@ void Simulation::State::Write() {
   maps.back().WriteBinary((out / "maps" / "merged.bt").string());
   summary["merged_map_occupied_voxels"] = maps.back().occupied_leaf_count();
   terrain::WriteDem(*w.grid, (out / "truth" / "terrain.tif").string());
-  terrain::TriangleMesh all_meshes;
-  for (const auto& m : w.meshes_M) terrain::Append(all_meshes, m);
-  terrain::WriteMeshPly(all_meshes, (out / "truth" / "meshes.ply").string());
+  if (!w.meshes_M.empty()) {  // an empty PLY would be no mesh at all (mesh readers refuse it)
+    terrain::TriangleMesh all_meshes;
+    for (const auto& m : w.meshes_M) terrain::Append(all_meshes, m);
+    terrain::WriteMeshPly(all_meshes, (out / "truth" / "meshes.ply").string());
+  }
 
   timer.Lap("writing");
   nlohmann::ordered_json faults = nlohmann::ordered_json::array();

@@ -15,7 +15,7 @@ TEST(MarsDefaultScene, RunsAndWritesEveryOutput) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"summary.json", "clouds/ugv.ply", "clouds/uav.ply", "clouds/merged.ply", "maps/ugv.bt",
                         "maps/uav.bt", "maps/merged.bt", "trajectories/ugv_truth.tum", "trajectories/uav_truth.tum",
-                        "truth/terrain.tif", "truth/meshes.ply", "frames/frame_0000_t00000.000.png",
+                        "truth/terrain.tif", "frames/frame_0000_t00000.000.png",
                         "frames/frame_0002_t00020.000.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / ("out/" + std::string(f)))) << f;
   }
@@ -27,6 +27,12 @@ TEST(MarsDefaultScene, RunsAndWritesEveryOutput) {
     EXPECT_GT(v["points"].get<int>(), 50000);
     EXPECT_LE(v["surface_distance"]["rms_m"].get<double>(), 0.02);
   }
+  // No meshes, no truth/meshes.ply: and `render --run` draws the run all the
+  // same (it used to refuse the empty meshes.ply the run had written).
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/truth/meshes.ply"));
+  const auto fig = marssim::testing::RunMarssim({"render", "--run", dir / "out", "--out", dir / "fig", "--size", "320x180"});
+  ASSERT_EQ(fig.exit_code, 0) << fig.err;
+  for (const char* f : {"side.png", "top.png", "octomap.png"}) EXPECT_TRUE(std::filesystem::exists(dir / ("fig/" + std::string(f)))) << f;
 }
 
 }  // namespace marssim

@@ -27,10 +27,13 @@ class VwBus : public ::testing::Test {
     unsetenv("DISPLAY");  // frames are drawn off-screen, with no display
     dir_ = std::make_unique<TempDir>();
     const std::string scene = marssim::testing::SourceDir() + "/scenes/vw_bus.yaml";
+    // a with two worker threads, b with one: the outputs must not depend on it.
     for (const char* out : {"a", "b"}) {
+      setenv("MARSSIM_THREADS", out[0] == 'a' ? "2" : "1", 1);
       const auto r = RunMarssim({"run", scene, "--out", *dir_ / out, "--no-progress"});
       ASSERT_EQ(r.exit_code, 0) << r.err;
     }
+    unsetenv("MARSSIM_THREADS");
     const auto r = RunMarssim({"run", scene, "--out", *dir_ / "seed8", "--seed", "8", "--no-progress"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     summary_ = nlohmann::json::parse(ReadFile(*dir_ / "a/summary.json"));
@@ -105,7 +108,7 @@ TEST_F(VwBus, MapsOpenInOctomapsOwnTools) {
   EXPECT_GT(std::filesystem::file_size(*dir_ / "tool.bt.wrl"), 1000u);
 }
 
-TEST_F(VwBus, SameSceneAndSeedGiveByteIdenticalOutputs) {
+TEST_F(VwBus, SameSceneAndSeedGiveByteIdenticalOutputsWithOneOrTwoThreads) {
   for (const char* f : {"clouds/uav.ply", "clouds/ugv.ply", "clouds/merged.ply", "maps/uav.bt", "maps/ugv.bt",
                         "maps/merged.bt", "trajectories/uav_truth.tum", "trajectories/ugv_truth.tum",
                         "truth/terrain.tif", "truth/meshes.ply", "sensors/uav/imu.csv", "sensors/uav/baro.csv",

@@ -124,9 +124,8 @@ void RenderRunViews(const std::string& run_dir, const std::string& out, int widt
                                  summary["origin"][2].get<double>());
   const terrain::HeightGrid grid = terrain::LoadDem(Need(run, "truth/terrain.tif").string());
   std::vector<terrain::TriangleMesh> meshes;
-  const fs::path mesh_file = Need(run, "truth/meshes.ply");
-  terrain::TriangleMesh all_meshes = terrain::LoadMesh(mesh_file.string());
-  if (!all_meshes.triangles.empty()) meshes.push_back(std::move(all_meshes));
+  // A run writes truth/meshes.ply only when its scene has meshes.
+  if (fs::exists(run / "truth/meshes.ply")) meshes.push_back(terrain::LoadMesh((run / "truth/meshes.ply").string()));
 
   std::vector<RunVehicle> vehicles;
   std::vector<std::string> kinds;

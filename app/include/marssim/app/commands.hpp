@@ -48,7 +48,8 @@ struct BenchPhysicsOptions {
 void BenchPhysics(const BenchPhysicsOptions& options);
 
 struct BenchMappingOptions {
-  double seconds = 10.0;  // of recorded scans per scanner
+  double seconds = 10.0;         // of recorded scans per scanner
+  std::string scanner = "both";  // turret, uav or both
 };
 /// `marssim bench mapping`: plain OcTree::insertPointCloud against the mapper, same scans; rates, ratio, tree check.
 void BenchMapping(const BenchMappingOptions& options);

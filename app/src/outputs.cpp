@@ -42,12 +42,6 @@ std::array<std::uint8_t, 3> KindColour(const std::string& kind) {
   return {200, 200, 200};
 }
 
-void WriteCloudPly(const std::string& path, const core::MapFrame& frame, const std::vector<ColouredCloud>& clouds) {
-  PlyStream out(path, frame);
-  for (const auto& c : clouds) out.Append(*c.points_N, c.rgb);
-  out.Close();
-}
-
 PlyStream::PlyStream(const std::string& path, const core::MapFrame& frame)
     : path_(path), frame_(frame), file_(CreateOutputFile(path)) {
   std::fputs("ply\nformat binary_little_endian 1.0\ncomment marssim point cloud, map coordinates\nelement vertex ",

@@ -43,12 +43,6 @@ void WriteTree(const octomap::OcTree& tree, const std::string& path) {
 
 }  // namespace
 
-std::size_t ScanUpdate::voxels() const {
-  std::size_t n = 0;
-  for (const Tile& t : tiles) n += t.codes.size();
-  return n;
-}
-
 void OccupancyMapConfig::Validate() const {
   auto fail = [](const std::string& what) { throw core::InputError("mapping: " + what); };
   if (!(resolution_m >= 0.01 && resolution_m <= 10.0)) fail("resolution_m must be in [0.01, 10]");

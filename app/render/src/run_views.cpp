@@ -36,7 +36,7 @@ fs::path Need(const fs::path& run, const std::string& rel) {
   return p;
 }
 
-/// The merged cloud as WriteCloudPly writes it: binary PLY, double x y z (map), uchar r g b.
+/// The merged cloud as app::PlyStream writes it: binary PLY, double x y z (map), uchar r g b.
 void ReadCloud(const fs::path& path, const Eigen::Vector3d& origin_M, std::vector<Eigen::Vector3f>* points_W,
                std::vector<Rgb>* colours) {
   std::ifstream in(path, std::ios::binary);

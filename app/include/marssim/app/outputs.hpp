@@ -32,18 +32,10 @@ class ProgressLine {
   bool enabled_;
 };
 
-/// A point cloud to write: points in N, one colour for all of them.
-struct ColouredCloud {
-  const std::vector<Eigen::Vector3d>* points_N;
-  std::array<std::uint8_t, 3> rgb;
-};
-
-/// Binary little-endian PLY, double x/y/z in map coordinates plus uchar
-/// red/green/blue (CloudCompare, MeshLab and PDAL read it as is).
-void WriteCloudPly(const std::string& path, const core::MapFrame& frame, const std::vector<ColouredCloud>& clouds);
-
-/// The same PLY written as points arrive, so that a run never holds its clouds:
-/// the header's vertex count is a zero-padded placeholder patched by Close().
+/// A point cloud as binary little-endian PLY, double x/y/z in map coordinates
+/// plus uchar red/green/blue (CloudCompare, MeshLab and PDAL read it as is),
+/// written as points arrive so that a run never holds its clouds: the
+/// header's vertex count is a zero-padded placeholder patched by Close().
 class PlyStream {
  public:
   PlyStream(const std::string& path, const core::MapFrame& frame);

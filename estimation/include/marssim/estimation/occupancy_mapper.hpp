@@ -51,7 +51,6 @@ struct ScanUpdate {
     std::vector<std::uint64_t> codes;
   };
   std::vector<Tile> tiles;  // ascending index
-  std::size_t voxels() const;
 };
 
 /// An occupancy map fed with scans (beam origins and end points), in a local
@@ -62,11 +61,11 @@ struct ScanUpdate {
 /// cloud, origin, max_range)` (plain: lazy_eval and discretize off) does on a
 /// tree of the tile, node by node, inner nodes and pruning included
 /// (tests/estimation/occupancy_mapper_test.cpp proves it). It is faster
-/// because (1) the ray keys of a scan are computed in parallel and
-/// deduplicated in flat hash tables instead of one std::unordered_set, and (2)
-/// the updates are applied in Morton order, walking down from the last common
-/// ancestor, with each inner node pruned or given the maximum of its children
-/// once, when the walk leaves its subtree, instead of after every voxel.
+/// because (1) the ray voxels of a scan are computed in parallel, as Morton
+/// codes, and deduplicated by a radix sort instead of one std::unordered_set,
+/// and (2) the updates are applied in Morton order, walking down from the last
+/// common ancestor, with each inner node pruned or given the maximum of its
+/// children once, when the walk leaves its subtree, instead of after every voxel.
 /// A scan whose rays cross from one tile into the next is cast in the frame of
 /// the tile that holds its origin, and every voxel goes to the tile that owns it.
 class OccupancyMapper {

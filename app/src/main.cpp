@@ -74,6 +74,7 @@ void AddRun(CLI::App& app, Cli& cli) {
   c->add_option("--out", cli.run.out, "Output folder (created)")->required();
   c->add_option("--seed", cli.run.seed, "Override the scene's seed");
   c->add_flag("!--no-progress", cli.run.progress, "No progress line on the terminal");
+  c->add_flag("--force", cli.run.force, "Replace an earlier run's outputs in a non-empty --out (removes only what marssim writes)");
   c->callback([&] { RunCommand(cli.run); });
 }
 

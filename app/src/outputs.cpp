@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 
@@ -15,6 +16,30 @@ OutputFile CreateOutputFile(const std::string& path) {
   OutputFile f(std::fopen(path.c_str(), "w"), &std::fclose);
   if (!f) throw core::InputError(path + ": cannot write");
   return f;
+}
+
+const char* const kRunOutputs[] = {"summary.json", "summary.json.partial", "clouds", "maps", "trajectories",
+                                    "truth", "states", "sensors", "frames", nullptr};
+
+void PrepareRunFolder(const std::string& out, bool force) {
+  namespace fs = std::filesystem;
+  if (out.empty()) throw core::InputError("--out: expected a folder for the run's outputs, got an empty path");
+  std::error_code ec;
+  const fs::file_status status = fs::status(out, ec);
+  if (!fs::exists(status)) return;  // created when the run starts writing
+  if (!fs::is_directory(status)) throw core::InputError("--out " + out + ": exists and is not a folder");
+  std::size_t entries = 0;
+  for (auto it = fs::directory_iterator(out, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) ++entries;
+  if (ec) throw core::InputError("--out " + out + ": cannot read the folder (" + ec.message() + ")");
+  if (entries == 0) return;
+  if (!force) {
+    throw core::InputError("--out " + out + ": the folder is not empty (" + std::to_string(entries) +
+                           " entries); give --force to replace an earlier run's outputs there, or choose a new folder");
+  }
+  for (const char* const* name = kRunOutputs; *name; ++name) {
+    fs::remove_all(fs::path(out) / *name, ec);
+    if (ec) throw core::InputError("--out " + out + ": cannot remove " + *name + " (" + ec.message() + ")");
+  }
 }
 
 ProgressLine::ProgressLine(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)) {}

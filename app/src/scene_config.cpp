@@ -1,5 +1,7 @@
 #include "marssim/app/scene_config.hpp"
 
+#include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 
@@ -13,6 +15,27 @@ namespace {
 using core::DegToRad;
 using core::YamlReader;
 constexpr double kBig = 1e12;
+
+/// A vehicle, laser or mesh name: it becomes part of output file names
+/// (docs/outputs.md), so 1 to 64 of [A-Za-z0-9_-], starting with a letter or
+/// digit, and not a name the outputs reserve.
+std::string Name(const YamlReader& r) {
+  const std::string name = r.Text("name");
+  bool ok = !name.empty() && name.size() <= 64 && std::isalnum(static_cast<unsigned char>(name[0]));
+  for (const char c : name) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-');
+  std::string shown;  // the message stays one line whatever the name holds
+  for (const char c : name.substr(0, 80)) {
+    char escaped[8];
+    std::snprintf(escaped, sizeof escaped, "\\x%02x", static_cast<unsigned char>(c));
+    shown += std::isprint(static_cast<unsigned char>(c)) ? std::string(1, c) : std::string(escaped);
+  }
+  if (!ok) {
+    r.Fail("name", "'" + shown + "' is not a usable name: expected 1 to 64 letters, digits, '_' or '-', starting with a "
+                   "letter or digit (names become output file names)");
+  }
+  if (name == "merged") r.Fail("name", "'merged' is reserved for the merged cloud and map: choose another name");
+  return name;
+}
 
 std::string Resolve(const YamlReader& r, const std::string& key) {
   const std::string value = r.Text(key);
@@ -80,7 +103,7 @@ TerrainConfig LoadTerrain(const YamlReader& r) {
 
 MeshConfig LoadMesh(const YamlReader& r) {
   MeshConfig m;
-  m.name = r.Text("name");
+  m.name = Name(r);
   m.file = Resolve(r, "file");
   const auto en = r.Reals("east_north_m", 2, -kBig, kBig);
   m.east_m = en[0];
@@ -107,7 +130,7 @@ WaypointConfig LoadWaypoint(const YamlReader& r) {
 
 LaserConfig LoadLaser(const YamlReader& r) {
   LaserConfig l;
-  l.name = r.Text("name");
+  l.name = Name(r);
   l.mount = r.Choice("mount", "fixed", {"fixed", "uav_vertical", "turret"});
   const auto p = r.Reals("position_m", {0, 0, 0}, -100, 100);
   l.p_B_m = Eigen::Vector3d(p[0], p[1], p[2]);
@@ -202,7 +225,7 @@ MissionWaypointConfig LoadMissionWaypoint(const YamlReader& r, const std::string
 
 VehicleConfig LoadVehicle(const YamlReader& r) {
   VehicleConfig v;
-  v.name = r.Text("name");
+  v.name = Name(r);
   v.kind = r.Choice("kind", "", {"ugv", "uav"});
   v.follow_terrain = r.Flag("follow_terrain", v.kind == "ugv");
   v.wheelbase_m = r.Real("wheelbase_m", v.wheelbase_m, 0.05, 20);
@@ -220,7 +243,15 @@ VehicleConfig LoadVehicle(const YamlReader& r) {
       r.Fail("trajectory", "waypoint times must increase (entry " + std::to_string(k) + ")");
     }
   }
-  for (const auto& l : r.Sequence("lasers", true)) v.lasers.push_back(LoadLaser(l));
+  for (const auto& l : r.Sequence("lasers", true)) {
+    v.lasers.push_back(LoadLaser(l));
+    for (std::size_t k = 0; k + 1 < v.lasers.size(); ++k) {
+      // Each laser writes sensors/<vehicle>/laser_<name>.csv: one file each.
+      if (v.lasers[k].name == v.lasers.back().name) {
+        l.Fail("name", "laser '" + v.lasers[k].name + "' is already a laser of this vehicle: each needs its own name");
+      }
+    }
+  }
   if (r.Has("imu")) v.imu = LoadImu(r.Map("imu"));
   if (r.Has("barometer")) v.barometer = LoadBarometer(r.Map("barometer"));
   if (r.Has("clock")) v.clock = LoadClock(r.Map("clock"));

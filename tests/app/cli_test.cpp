@@ -34,9 +34,11 @@ std::string Scene(const std::string& dem_line, const std::string& range = "30") 
   return s;
 }
 
+/// Each call writes into a folder of its own (a run refuses a used one).
 CommandResult RunScene(const TempDir& dir, const std::string& text) {
+  static int runs = 0;
   WriteFile(dir / "s.yaml", text);
-  return RunMarssim({"run", dir / "s.yaml", "--out", dir / "out"});
+  return RunMarssim({"run", dir / "s.yaml", "--out", dir / ("out" + std::to_string(runs++))});
 }
 
 }  // namespace
@@ -138,6 +140,38 @@ TEST(Cli, UnknownCommandAndMissingArguments) {
   EXPECT_NE(RunMarssim({"fly"}).exit_code, 0);
   EXPECT_NE(RunMarssim({"run"}).exit_code, 0);
   EXPECT_EQ(RunMarssim({"--help"}).exit_code, 0);
+}
+
+}  // namespace marssim::app
+
+namespace marssim::app {
+
+// --out is checked before any work: an empty path used to simulate the whole
+// scene, write frames into the current folder, then fail.
+TEST(Cli, EmptyOutIsRefusedBeforeAnyWork) {
+  TempDir dir;
+  WriteFile(dir / "s.yaml", Scene("generate: {size_m: [20, 20], resolution_m: 0.5}"));
+  ExpectOneLineError(RunMarssim({"run", dir / "s.yaml", "--out", ""}), "--out: expected a folder");
+}
+
+// A used folder is refused unless --force, which removes the earlier run's
+// outputs (and only those): runs used to mix into one folder.
+TEST(Cli, NonEmptyOutNeedsForceWhichReplacesOnlyTheRunsOutputs) {
+  TempDir dir;
+  WriteFile(dir / "s.yaml", Scene("generate: {size_m: [20, 20], resolution_m: 0.5}"));
+  std::filesystem::create_directories(dir / "out/clouds");
+  WriteFile(dir / "out/clouds/old_vehicle.ply", "stale");
+  WriteFile(dir / "out/summary.json", "{}");
+  WriteFile(dir / "out/notes.txt", "mine");
+  ExpectOneLineError(RunMarssim({"run", dir / "s.yaml", "--out", dir / "out"}), "not empty");
+  EXPECT_EQ(marssim::testing::ReadFile(dir / "out/summary.json"), "{}");  // untouched
+  const auto r = RunMarssim({"run", dir / "s.yaml", "--out", dir / "out", "--force"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/clouds/old_vehicle.ply"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/clouds/ugv.ply"));
+  EXPECT_NE(marssim::testing::ReadFile(dir / "out/summary.json"), "{}");
+  EXPECT_EQ(marssim::testing::ReadFile(dir / "out/notes.txt"), "mine");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/summary.json.partial"));
 }
 
 }  // namespace marssim::app

@@ -111,3 +111,26 @@ TEST(SceneConfig, MapRangeBeyondOneTilesReachIsRefused) {
 }
 
 }  // namespace marssim::app
+
+namespace marssim::app {
+
+// Names become file names: unsafe or reserved ones are refused at load, with
+// one line naming the key and the value (they used to write outside --out, or
+// over the merged outputs, or into one shared CSV).
+TEST(SceneConfig, UnsafeReservedAndRepeatedNamesAreRefused) {
+  std::string e = ErrorOf(Replace(kMinimal, "- name: ugv", "- name: ../../evil"));
+  EXPECT_NE(e.find("name"), std::string::npos) << e;
+  EXPECT_NE(e.find("'../../evil' is not a usable name"), std::string::npos) << e;
+  e = ErrorOf(Replace(kMinimal, "- name: ugv", "- name: merged"));
+  EXPECT_NE(e.find("'merged' is reserved"), std::string::npos) << e;
+  e = ErrorOf(Replace(kMinimal, "- name: ugv", "- name: \"a\\nb\""));
+  EXPECT_NE(e.find("'a\\x0ab' is not a usable name"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  e = ErrorOf(Replace(kMinimal, "lasers: [{name: l, mount: turret}]", "lasers: [{name: l, mount: turret}, {name: l}]"));
+  EXPECT_NE(e.find("laser 'l' is already a laser of this vehicle"), std::string::npos) << e;
+  e = ErrorOf(Replace(kMinimal, "lasers: [{name: l, mount: turret}]", "lasers: [{name: a/b}]"));
+  EXPECT_NE(e.find("'a/b' is not a usable name"), std::string::npos) << e;
+  EXPECT_EQ(ErrorOf(Replace(kMinimal, "- name: ugv", "- name: rover-2_B")), "");
+}
+
+}  // namespace marssim::app

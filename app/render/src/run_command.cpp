@@ -14,6 +14,7 @@ namespace marssim::app {
 
 // Defined with the off-screen renderer: a scene's `frames` key draws PNGs into OUT/frames/ as it runs.
 void RunCommand(const RunCommandOptions& o) {
+  PrepareRunFolder(o.out, o.force);  // before any work, so a bad --out costs nothing
   SceneConfig config = LoadScene(o.scene);
   if (o.seed) config.seed = *o.seed;
   const ProgressLine progress(o.progress);

@@ -59,6 +59,7 @@ struct RunCommandOptions {
   std::string out;
   std::optional<std::uint64_t> seed;
   bool progress = true;
+  bool force = false;  // replace an earlier run's outputs in a non-empty --out
 };
 void RunCommand(const RunCommandOptions& options);
 

@@ -18,6 +18,15 @@ using OutputFile = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
 /// Opens `path` for writing; an InputError naming it when that fails.
 OutputFile CreateOutputFile(const std::string& path);
 
+/// What `marssim run` writes under its --out folder (docs/outputs.md).
+extern const char* const kRunOutputs[];
+
+/// Checks a run's --out before any work: a non-empty path that is, or can be,
+/// a folder. A folder that already holds anything is refused unless `force`,
+/// which first removes what an earlier run wrote there (kRunOutputs) and
+/// nothing else. InputErrors name the folder and the fix.
+void PrepareRunFolder(const std::string& out, bool force);
+
 /// A progress line on stderr, redrawn in place, only when stderr is a terminal.
 class ProgressLine {
  public:

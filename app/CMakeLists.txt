@@ -27,6 +27,13 @@ marssim_module(offscreen
 target_include_directories(marssim_offscreen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/render/include)
 
 add_executable(marssim src/main.cpp)
+# `marssim --version`: the project version and the git revision it was configured from.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE MARSSIM_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT MARSSIM_GIT_REVISION)
+  set(MARSSIM_GIT_REVISION "unknown")
+endif()
+target_compile_definitions(marssim PRIVATE MARSSIM_VERSION="${PROJECT_VERSION}" MARSSIM_GIT_REVISION="${MARSSIM_GIT_REVISION}")
 target_link_libraries(marssim PRIVATE PkgConfig::OSMESA marssim::offscreen CLI11::CLI11)
 # jemalloc: OctoMap news every 16-byte tree node; glibc's malloc spends as much
 # again per node on its chunk header, jemalloc's size classes do not. On the

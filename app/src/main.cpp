@@ -4,7 +4,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -17,6 +21,46 @@
 namespace {
 
 using namespace marssim::app;
+
+/// A number option's value: finite and within [lo, hi] ((lo, hi] when
+/// `lo_open`), the same ranges the scene files use. CLI11's own Range lets NaN
+/// through and parses "inf".
+CLI::Validator Bounded(double lo, double hi, bool lo_open = false) {
+  std::ostringstream d;
+  d << (lo_open ? "in (" : "in [") << lo << ", " << hi << "]";
+  const std::string range = d.str();
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        const bool inside = lo_open ? v > lo : v >= lo;
+        if (text.empty() || *end != '\0' || !std::isfinite(v) || !inside || v > hi) {
+          return "'" + text + "': expected a number " + range;
+        }
+        return "";
+      },
+      range);
+}
+
+/// A seed: an integer in [0, 2^63 − 1], as in scene files (CLI11 would wrap
+/// "-1" to 2^64 − 1 and clamp 2^64).
+template <class Target>
+CLI::Option* AddSeed(CLI::App* app, Target& target, const std::string& help) {
+  return app
+      ->add_option_function<std::string>(
+          "--seed",
+          [&target](const std::string& text) {
+            errno = 0;
+            char* end = nullptr;
+            const long long v = std::strtoll(text.c_str(), &end, 10);
+            if (text.empty() || text[0] == '-' || text[0] == '+' || *end != '\0' || errno == ERANGE || v < 0) {
+              throw marssim::core::InputError("--seed '" + text + "': expected an integer in [0, 9223372036854775807]");
+            }
+            target = static_cast<std::uint64_t>(v);
+          },
+          help)
+      ->type_name("INT in [0, 2^63-1]");
+}
 
 struct Cli {
   RunCommandOptions run;
@@ -40,12 +84,12 @@ void AddImu(CLI::App& app, Cli& cli) {
   auto* imu = app.add_subcommand("imu", "IMU characterisation tools")->require_subcommand(1);
   auto* s = imu->add_subcommand("static", "Record a motionless, level IMU (axes north, east, down) as CSV");
   s->add_option("--model", cli.imu.model, "adis16488 or adis16375")->check(CLI::IsMember({"adis16488", "adis16375"}));
-  s->add_option("--seconds", cli.imu.seconds, "Length of the recording [s]")->required();
-  s->add_option("--rate", cli.imu.rate_hz, "Output rate [Hz]: 2460/D with D = round(2460/rate)")->required();
+  s->add_option("--seconds", cli.imu.seconds, "Length of the recording [s]")->required()->check(Bounded(0, 86400, true));
+  s->add_option("--rate", cli.imu.rate_hz, "Output rate [Hz]: 2460/D with D = round(2460/rate)")->required()->check(Bounded(1, 2460));
   s->add_option("--out", cli.imu.out, "CSV file: t_s,gx,gy,gz,ax,ay,az (rad/s, m/s²)")->required();
   s->add_option("--planet", cli.imu.planet, "mars or earth")->check(CLI::IsMember({"mars", "earth"}));
-  s->add_option("--lat-deg", cli.imu.lat_deg, "Latitude [deg]");
-  s->add_option("--seed", cli.imu.seed, "Seed of the error model");
+  s->add_option("--lat-deg", cli.imu.lat_deg, "Latitude [deg]")->check(Bounded(-90, 90))->capture_default_str();
+  AddSeed(s, cli.imu.seed, "Seed of the error model (default 1)");
   s->add_option("--errors", cli.imu_errors, "off gives the ideal sensor")->check(CLI::IsMember({"on", "off"}));
   s->callback([&] {
     cli.imu.errors = cli.imu_errors == "on";
@@ -59,9 +103,9 @@ void AddImu(CLI::App& app, Cli& cli) {
 void AddBaro(CLI::App& app, Cli& cli) {
   auto* b = app.add_subcommand("baro", "One barometer reading at an altitude, and the altitude recovered from it");
   b->add_option("--planet", cli.baro.planet, "mars or earth")->check(CLI::IsMember({"mars", "earth"}));
-  b->add_option("--altitude-m", cli.baro.altitude_m, "Altitude above the datum [m]")->required();
+  b->add_option("--altitude-m", cli.baro.altitude_m, "Altitude above the datum [m]")->required()->check(Bounded(-1e4, 5e4));
   b->add_option("--errors", cli.baro_errors, "off gives the ideal sensor")->check(CLI::IsMember({"on", "off"}));
-  b->add_option("--seed", cli.baro.seed, "Seed of the noise");
+  AddSeed(b, cli.baro.seed, "Seed of the noise (default 1)");
   b->callback([&] {
     cli.baro.errors = cli.baro_errors == "on";
     Baro(cli.baro);
@@ -72,7 +116,7 @@ void AddRun(CLI::App& app, Cli& cli) {
   auto* c = app.add_subcommand("run", "Run a scene headless and write its outputs (docs/outputs.md)");
   c->add_option("scene", cli.run.scene, "Scene file (docs/scene-format.md)")->required();
   c->add_option("--out", cli.run.out, "Output folder (created)")->required();
-  c->add_option("--seed", cli.run.seed, "Override the scene's seed");
+  AddSeed(c, cli.run.seed, "Override the scene's seed");
   c->add_flag("!--no-progress", cli.run.progress, "No progress line on the terminal");
   c->add_flag("--force", cli.run.force, "Replace an earlier run's outputs in a non-empty --out (removes only what marssim writes)");
   c->callback([&] { RunCommand(cli.run); });
@@ -84,7 +128,7 @@ void AddScan(CLI::App& app, Cli& cli) {
   c->add_option("--pose", cli.scan.pose, "E,N,U,YAW,PITCH,ROLL: map position [m], R_ML = Rz·Ry·Rx [deg]")
       ->required();
   c->add_option("--noise", cli.noise, "Range noise on or off")->check(CLI::IsMember({"on", "off"}));
-  c->add_option("--seed", cli.scan.seed, "Seed of the range noise");
+  AddSeed(c, cli.scan.seed, "Seed of the range noise (default 1)");
   c->add_option("--out", cli.scan.out, "CSV file (default: stdout)");
   c->callback([&] {
     cli.scan.noise = cli.noise == "on";
@@ -99,9 +143,9 @@ void AddTerrain(CLI::App& app, Cli& cli) {
   info->callback([&] { TerrainInfo(cli.info_file); });
   auto* gen = t->add_subcommand("generate", "Write a procedural Mars-like GeoTIFF (Jezero crater floor)");
   gen->add_option("--out", cli.generate.out, "GeoTIFF file")->required();
-  gen->add_option("--size-m", cli.generate.size_m, "Side length [m]")->check(CLI::Range(1.0, 1e6));
-  gen->add_option("--resolution-m", cli.generate.resolution_m, "Post spacing [m]")->check(CLI::Range(0.01, 1e4));
-  gen->add_option("--seed", cli.generate.seed, "Seed of the procedural detail");
+  gen->add_option("--size-m", cli.generate.size_m, "Side length [m]")->check(Bounded(1.0, 1e6))->capture_default_str();
+  gen->add_option("--resolution-m", cli.generate.resolution_m, "Post spacing [m]")->check(Bounded(0.01, 1e4))->capture_default_str();
+  AddSeed(gen, cli.generate.seed, "Seed of the procedural detail (default 1)");
   gen->callback([&] { TerrainGenerate(cli.generate); });
 }
 
@@ -109,23 +153,24 @@ void AddBench(CLI::App& app, Cli& cli) {
   auto* b = app.add_subcommand("bench", "Benchmarks that print figures")->require_subcommand(1);
   auto* r = b->add_subcommand("raycast", "Embree vs Bullet heightfield raycasts; end-to-end laser rate");
   auto* dem = r->add_option("--dem", cli.bench.dem, "DEM file (default: a generated one)");
-  r->add_option("--size", cli.bench.size, "Posts per side of the generated DEM")->excludes(dem);
-  r->add_option("--rays", cli.bench.rays, "Number of rays");
+  r->add_option("--size", cli.bench.size, "Posts per side of the generated DEM")->excludes(dem)->check(Bounded(64, 16384))->capture_default_str();
+  r->add_option("--rays", cli.bench.rays, "Number of rays")->check(Bounded(1, 1e9))->capture_default_str();
   r->callback([&] { BenchRaycast(cli.bench); });
   auto* p = b->add_subcommand("physics", "Physics cost of 4 UGVs and 2 UAVs without sensors, as a real-time factor");
-  p->add_option("--seconds", cli.bench_physics.seconds, "Simulated seconds");
-  p->add_option("--rate", cli.bench_physics.rate_hz, "Physics rate [Hz]");
+  p->add_option("--seconds", cli.bench_physics.seconds, "Simulated seconds")->check(Bounded(0.1, 3600))->capture_default_str();
+  p->add_option("--rate", cli.bench_physics.rate_hz, "Physics rate [Hz]")->check(Bounded(100, 10000))->capture_default_str();
   p->callback([&] { BenchPhysics(cli.bench_physics); });
   auto* m = b->add_subcommand("mapping", "OctoMap insertPointCloud vs the mapper's fast path on the same scans; trees compared");
-  m->add_option("--seconds", cli.bench_mapping.seconds, "Seconds of scans per scanner (a turret sweep, a vertical UAV scan)");
+  m->add_option("--seconds", cli.bench_mapping.seconds, "Seconds of scans per scanner (a turret sweep, a vertical UAV scan)")
+      ->check(Bounded(0.1, 600))->capture_default_str();
   m->add_option("--scanner", cli.bench_mapping.scanner, "turret (a UGV's turret sweep), uav (a vertical UAV scan) or both")
       ->capture_default_str();
   m->callback([&] { BenchMapping(cli.bench_mapping); });
   auto* g = b->add_subcommand("render", "Off-screen frame times of a large DEM with Mesa's software renderer");
   auto* gdem = g->add_option("--dem", cli.bench_render.dem, "DEM file (default: a generated one)");
-  g->add_option("--size", cli.bench_render.size, "Posts per side of the generated DEM")->excludes(gdem);
+  g->add_option("--size", cli.bench_render.size, "Posts per side of the generated DEM")->excludes(gdem)->check(Bounded(64, 16384))->capture_default_str();
   g->add_option("--frame", cli.bench_render.frame, "Frame size WxH in pixels");
-  g->add_option("--frames", cli.bench_render.frames, "Warm frames per camera");
+  g->add_option("--frames", cli.bench_render.frames, "Warm frames per camera")->check(Bounded(1, 1000))->capture_default_str();
   g->callback([&] { marssim::render::BenchRender(cli.bench_render); });
 }
 
@@ -135,7 +180,7 @@ void AddRender(CLI::App& app, Cli& cli) {
   c->add_option("--run", cli.render.run_dir, "Output folder of a finished 'marssim run': writes side.png, top.png, octomap.png");
   c->add_option("--out", cli.render.out, "Folder for the PNGs (created)")->required();
   c->add_option("--at", cli.render.at, "Sim times of the frames, T[,T...] seconds (default: the scene's end)");
-  c->add_option("--every", cli.render.every_s, "A frame every S sim seconds from 0");
+  c->add_option("--every", cli.render.every_s, "A frame every S sim seconds from 0")->check(Bounded(0, 86400, true));
   c->add_option("--camera", cli.render.camera, "orbit (default), top, side, follow:VEHICLE or E,N,U:E,N,U (eye:target, map metres)");
   c->add_option("--size", cli.render.size, "Frame size WxH in pixels (default 1280x720)");
   c->add_option("--layers", cli.render.layers, "Comma-separated layers (default all): terrain,meshes,vehicles,beams,clouds,octomap,trajectories,hud");
@@ -163,6 +208,15 @@ int main(int argc, char** argv) {
   if (argc > 1 && std::strcmp(argv[1], "view") == 0) ExecViewer(argc, argv);
   CLI::App app{"marssim: physics-based simulator of a Mars rover swarm and its on-board navigation and mapping"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("marssim ") + MARSSIM_VERSION + " (git " + MARSSIM_GIT_REVISION + ")");
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::vector<std::string> commands{"run", "scan", "terrain", "bench", "imu", "baro", "render", "view"};
+    if (std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
+      std::cerr << "marssim: error: unknown command '" << argv[1]
+                << "' (commands: run, scan, terrain, bench, imu, baro, render, view; marssim --help)\n";
+      return 2;
+    }
+  }
   Cli cli;
   AddRun(app, cli);
   AddScan(app, cli);
@@ -175,8 +229,19 @@ int main(int argc, char** argv) {
       ->allow_extras();
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line and exit 2, as for every other bad input (CLI11 would add a
+    // second line and exit 1xx).
+    std::string what = e.what();
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    std::cerr << "marssim: error: " << what << " (marssim --help)\n";
+    return 2;
   } catch (const marssim::core::InputError& e) {
     std::cerr << "marssim: error: " << e.what() << "\n";
     return 2;

@@ -262,7 +262,7 @@ VehicleConfig LoadVehicle(const YamlReader& r) {
 render::FrameSpec LoadFrames(const YamlReader& r, double duration_s) {
   render::FrameSpec f;
   f.at_s = r.RealList("at_s", 0.0, duration_s);
-  f.every_s = r.Real("every_s", 0.0, 0.0, duration_s);
+  if (r.Has("every_s")) f.every_s = r.Real("every_s", 0.001, duration_s);  // > 0: 0 would be no interval at all
   if (!f.at_s.empty() && f.every_s > 0.0) r.Fail("", "give at_s or every_s, not both");
   // The camera, size and layers have the syntax of the render command's options.
   auto parse = [&](const std::string& key, const std::function<void(const std::string&)>& apply) {

@@ -175,3 +175,42 @@ TEST(Cli, NonEmptyOutNeedsForceWhichReplacesOnlyTheRunsOutputs) {
 }
 
 }  // namespace marssim::app
+
+namespace marssim::app {
+
+// Every number on the command line is finite and in a documented range, like
+// its YAML twin: these used to wrap, clamp, write NaN, fill the disk or crash.
+TEST(Cli, NumbersOutsideTheirRangesAreRefused) {
+  TempDir dir;
+  const std::string scene = dir / "s.yaml";
+  WriteFile(scene, Scene("generate: {size_m: [20, 20], resolution_m: 0.5}"));
+  ExpectOneLineError(RunMarssim({"run", scene, "--out", dir / "o", "--seed", "-1"}), "--seed '-1'");
+  ExpectOneLineError(RunMarssim({"run", scene, "--out", dir / "o", "--seed", "18446744073709551616"}), "[0, 9223372036854775807]");
+  const std::string csv = dir / "i.csv";
+  ExpectOneLineError(RunMarssim({"imu", "static", "--seconds", "inf", "--rate", "100", "--out", csv}), "'inf'");
+  ExpectOneLineError(RunMarssim({"imu", "static", "--seconds", "1e12", "--rate", "100", "--out", csv}), "(0, 86400]");
+  ExpectOneLineError(RunMarssim({"imu", "static", "--seconds", "1", "--rate", "100", "--out", csv, "--lat-deg", "nan"}),
+                     "--lat-deg: 'nan'");
+  ExpectOneLineError(RunMarssim({"baro", "--altitude-m", "nan"}), "--altitude-m: 'nan'");
+  ExpectOneLineError(RunMarssim({"bench", "physics", "--seconds", "inf"}), "--seconds: 'inf'");
+  ExpectOneLineError(RunMarssim({"render", scene, "--out", dir / "r", "--every", "0"}), "--every: '0'");
+  ExpectOneLineError(RunMarssim({"terrain", "generate", "--out", dir / "g.tif", "--size-m", "nan"}), "--size-m: 'nan'");
+  EXPECT_FALSE(std::filesystem::exists(csv));
+  EXPECT_FALSE(std::filesystem::exists(dir / "o"));
+  WriteFile(scene, Scene("generate: {size_m: [20, 20], resolution_m: 0.5}") + "frames: {every_s: 0}\n");
+  ExpectOneLineError(RunMarssim({"run", scene, "--out", dir / "o"}), "every_s");
+}
+
+// Parse errors are one line with exit 2, like all bad input; --version answers;
+// an unknown command is named (both used to say "A subcommand is required").
+TEST(Cli, VersionUnknownCommandAndParseErrors) {
+  const auto v = RunMarssim({"--version"});
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_EQ(v.out.rfind("marssim 0.", 0), 0u) << v.out;
+  EXPECT_NE(v.out.find("(git "), std::string::npos) << v.out;
+  ExpectOneLineError(RunMarssim({"fly"}), "unknown command 'fly'");
+  ExpectOneLineError(RunMarssim({"run"}), "scene is required");
+  ExpectOneLineError(RunMarssim({"run", "x.yaml", "--out", "o", "--bogus"}), "--bogus");
+}
+
+}  // namespace marssim::app

@@ -146,12 +146,16 @@ TEST_F(VwBus, ParkedUgvImuFeelsGravityAndStampsFollowThePpsClock) {
   ASSERT_EQ(line, "t_true_s,stamp_s,gx_radps,gy_radps,gz_radps,ax_mps2,ay_mps2,az_mps2");
   Eigen::Vector3d f = Eigen::Vector3d::Zero();
   int n = 0;
+  double previous = -1.0;
   while (std::getline(in, line)) {
     double t, stamp, g[3], a[3];
     ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &t, &stamp, g, g + 1, g + 2, a, a + 1, a + 2), 8);
-    if (t >= 1.0) {
-      EXPECT_NEAR(stamp, t, 1.5e-6) << t;  // PPS-disciplined from the first pulse on
-    }
+    // PPS-disciplined (30 ppm, 0.25 s offset): locked at the first pulse, slewing
+    // off its drift over the second, within its resolution from the third on,
+    // and never backwards.
+    EXPECT_GE(stamp, previous) << t;
+    previous = stamp;
+    EXPECT_NEAR(stamp, t, t < 2.0 ? 30e-6 + 1.5e-6 : 1.5e-6) << t;
     f += Eigen::Vector3d(a[0], a[1], a[2]);
     ++n;
   }

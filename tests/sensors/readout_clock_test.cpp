@@ -25,21 +25,29 @@ TEST(ReadoutClock, OffsetAndResolution) {
   EXPECT_EQ(clock.Stamp(core::FromSeconds(1.0016)), core::FromSeconds(3.501));
 }
 
-TEST(ReadoutClock, WithPpsStaysWithinItsResolution) {
+// PPS-disciplined, the clock slews: its stamps never run backwards (they used
+// to step back by the offset at the second pulse, 0.25 s in the bus scene),
+// err by at most the drift over the first second, and stay within two ticks of
+// true time from the third pulse on.
+TEST(ReadoutClock, WithPpsNeverRunsBackwardsAndStaysWithinItsResolution) {
   ReadoutClockConfig c;
   c.drift_ppm = 50.0;
   c.offset_s = 0.37;
   c.pps = true;
   const ReadoutClock clock(c);
   const core::Time res = core::FromSeconds(c.resolution_s);
-  core::Time worst = 0;
-  for (core::Time t = core::FromSeconds(1.0); t <= core::FromSeconds(3600.0); t += 7'777'777) {
-    const core::Time err = std::llabs(clock.Stamp(t) - t);
-    worst = std::max(worst, err);
-    ASSERT_LE(err, res) << core::ToSeconds(t);
+  core::Time worst = 0, previous = -1;
+  for (core::Time t = 0; t <= core::FromSeconds(3600.0); t += t < core::FromSeconds(3.0) ? 50'000 : 7'777'777) {
+    const core::Time stamp = clock.Stamp(t);
+    ASSERT_GE(stamp, previous) << core::ToSeconds(t);
+    previous = stamp;
+    const core::Time err = std::llabs(stamp - t);
+    ASSERT_LE(err, t < core::FromSeconds(2.0) ? core::FromSeconds(c.drift_ppm * 1e-6) + res : 2 * res)
+        << core::ToSeconds(t);
+    if (t >= core::FromSeconds(2.0)) worst = std::max(worst, err);
   }
-  std::printf("PPS: worst |stamp - t| over an hour: %lld ns (resolution %lld ns)\n", static_cast<long long>(worst),
-              static_cast<long long>(res));
+  std::printf("PPS: worst |stamp - t| from 2 s to an hour: %lld ns (resolution %lld ns)\n",
+              static_cast<long long>(worst), static_cast<long long>(res));
 }
 
 TEST(ReadoutClock, BadConfigIsRefused) {

@@ -129,7 +129,7 @@ void AddScan(CLI::App& app, Cli& cli) {
       ->required();
   c->add_option("--noise", cli.noise, "Range noise on or off")->check(CLI::IsMember({"on", "off"}));
   AddSeed(c, cli.scan.seed, "Seed of the range noise (default 1)");
-  c->add_option("--out", cli.scan.out, "CSV file (default: stdout)");
+  c->add_option("--out", cli.scan.out, "CSV file; - or none: stdout");
   c->callback([&] {
     cli.scan.noise = cli.noise == "on";
     ScanProbe(cli.scan);

@@ -63,7 +63,7 @@ void ScanProbe(const ScanOptions& o) {
 
   OutputFile file(nullptr, &std::fclose);
   std::FILE* f = stdout;
-  if (!o.out.empty()) {
+  if (!o.out.empty() && o.out != "-") {  // "-" is stdout, as Unix tools have it
     file = CreateOutputFile(o.out);
     f = file.get();
   }

@@ -1,6 +1,7 @@
 #include "marssim/core/yaml_reader.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "marssim/core/error.hpp"
@@ -31,6 +32,8 @@ std::string RangeText(double lo, double hi) {
 }  // namespace
 
 YamlReader YamlReader::LoadFile(const std::string& path) {
+  // yaml-cpp reads a folder as a stream that fails mid-read ("basic_filebuf::underflow").
+  if (std::filesystem::is_directory(path)) throw InputError(path + ": is a folder, expected a YAML scene file");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);

@@ -214,3 +214,20 @@ TEST(Cli, VersionUnknownCommandAndParseErrors) {
 }
 
 }  // namespace marssim::app
+
+namespace marssim::app {
+
+// A folder given as the scene is named as such (it used to say
+// "basic_filebuf::underflow"); `scan --out -` writes to stdout (it used to
+// create a file named "-").
+TEST(Cli, FolderAsSceneAndScanToStdout) {
+  TempDir dir;
+  ExpectOneLineError(RunMarssim({"run", dir.path(), "--out", dir / "o"}), "is a folder, expected a YAML scene file");
+  ASSERT_EQ(RunMarssim({"terrain", "generate", "--out", dir / "g.tif", "--size-m", "20", "--resolution-m", "0.5"}).exit_code, 0);
+  const auto r = RunMarssim({"scan", "--dem", dir / "g.tif", "--pose", "4598810,1089510,-2598,0,-30,0", "--noise", "off", "--out", "-"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("step,angle_rad,status,range_m,x_m,y_m,z_m\n", 0), 0u);
+  EXPECT_EQ(marssim::testing::LineCount(r.out), 1082);
+}
+
+}  // namespace marssim::app

@@ -85,7 +85,7 @@ TerrainConfig LoadTerrain(const YamlReader& r) {
     c.west_m = sw[0];
     c.south_m = sw[1];
     c.crs = g.Text("crs", c.crs);
-    c.base_elevation_m = g.Real("base_elevation_m", c.base_elevation_m, -1e4, 3e4);
+    c.base_elevation_m = g.Real("base_elevation_m", c.base_elevation_m, -1e4, 2.5e4);
     c.slope_east_deg = g.Real("slope_east_deg", 0.0, -60, 60);
     c.slope_north_deg = g.Real("slope_north_deg", 0.0, -60, 60);
     if (g.Has("detail")) {

@@ -106,6 +106,10 @@ HeightGrid LoadDem(const std::string& path, int band_index) {
       continue;
     }
     v = v * (has_scale ? scale : 1.0) + (has_offset ? offset : 0.0);
+    if (!(v >= kLowestElevation_m && v <= kHighestElevation_m)) {  // not a surface any planet has: no-data
+      v = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
     sum += v;
     ++valid;
   }

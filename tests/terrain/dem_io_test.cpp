@@ -72,6 +72,24 @@ TEST(LoadDem, RealIsis3CubeLoadsWithItsHoles) {
   EXPECT_EQ(s.nodata_count, 76u);  // GDAL: 58.7 % of 184 posts valid
 }
 
+// One absurd post (1e30 in a GeoTIFF) used to become the datum's mean and move
+// every elevation to about 1e18; now it is a hole, counted as no-data.
+TEST(LoadDem, ImpossibleElevationsAreNoDataAndLeaveTheDatumAlone) {
+  TempDir dir;
+  HeightGrid a = MarsPlane();
+  a.at(7, 2) = 1e30f;
+  a.at(8, 2) = -5e4f;  // below any planet's lowest point, relative to −2600 m
+  WriteDem(a, dir / "outlier.tif");
+  const HeightGrid g = LoadDem(dir / "outlier.tif");
+  EXPECT_NEAR(g.datum_m(), -2600.0, 1.0);
+  EXPECT_TRUE(std::isnan(g.at(7, 2)));
+  EXPECT_TRUE(std::isnan(g.at(8, 2)));
+  const ElevationStats s = g.Stats();
+  EXPECT_EQ(s.nodata_count, 3u);  // the two outliers and the plane's own hole
+  EXPECT_LT(s.max_m, -2597.0);
+  EXPECT_GT(s.min_m, -2602.0);
+}
+
 TEST(LoadDem, AllNoDataCubesAreRefused) {
   for (const char* f : {"Ares4_Marth_Crater_3557E_126N_ngate_03_lowres_sinusoidal.cub",
                         "DTM_Zumba_1m_forPDS_lowres.cub", "Polar_Crater_1_1m_ngate_edited2_forPDS_lowres.cub"}) {

@@ -8,7 +8,9 @@ namespace marssim::terrain {
 /// Loads band `band` of a DEM through GDAL: GeoTIFF, ISIS3 cubes, PDS3 .IMG with
 /// an attached label (the HiRISE DTM layout), PDS4, and anything else GDAL
 /// reads. CRS and geotransform are kept. No-data posts — the band's no-data
-/// value, NaN/inf, and ISIS3/PDS special pixels (all below -1e30) — become holes.
+/// value, NaN/inf, ISIS3/PDS special pixels (all below -1e30), and any
+/// elevation outside [kLowestElevation_m, kHighestElevation_m] — become holes,
+/// so one outlier post cannot move the datum (the mean of the valid posts).
 /// A file that is missing, unreadable, not georeferenced, rotated, or has no
 /// valid post is refused with an InputError naming the file.
 HeightGrid LoadDem(const std::string& path, int band = 1);
@@ -22,6 +24,11 @@ std::string CrsName(const std::string& wkt);
 
 /// Turns a user CRS ("EPSG:32632", "IAU_2015:49910", a PROJ string or WKT) into WKT.
 std::string CrsToWkt(const std::string& user_text);
+
+/// Elevations no planet this simulator models has (Mars, MOLA: −8.2 to +21.2 km;
+/// Earth: −11.0 to +8.8 km), with margin: a post beyond them is no-data.
+constexpr double kLowestElevation_m = -12000.0;
+constexpr double kHighestElevation_m = 30000.0;
 
 /// The value marssim writes for no-data posts (-FLT_MAX, the ISIS3 convention's neighbour).
 constexpr double kNoDataValue = -3.4028234663852886e+38;

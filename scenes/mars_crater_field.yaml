@@ -27,10 +27,10 @@ vehicles:
     barometer: {rate_hz: 10}
     clock: {drift_ppm: 20, offset_s: 1.5}    # free-running: no PPS on Mars
     physics: {preset: jaguar4x4, payload_kg: 5}
-    mission:                     # 0.5 m/s east, then north
-      - {east_north_m: [4598850.0, 1089550.0]}
-      - {east_north_m: [4598856.0, 1089550.0], speed_mps: 0.5}
-      - {east_north_m: [4598856.0, 1089554.0], speed_mps: 0.5}
+    mission:                     # 0.5 m/s east, then north; it starts on clear ground (the lane 1 m north crosses rocks)
+      - {east_north_m: [4598850.0, 1089549.0]}
+      - {east_north_m: [4598856.0, 1089549.0], speed_mps: 0.5}
+      - {east_north_m: [4598856.0, 1089553.0], speed_mps: 0.5}
     lasers:
       - name: utm_turret
         mount: turret

@@ -197,6 +197,16 @@ void RunPhysics(World& w, const std::function<void(double)>& progress) {
     if (v.mission.size() > 1) {
       spec.start_yaw_rad = std::atan2(v.mission[1].east_m - v.mission[0].east_m, v.mission[1].north_m - v.mission[0].north_m);
     }
+    if (v.kind == "ugv") {
+      const double slope = vehicles::UgvStartSlopeDeg(vehicles::TerrainSurface(*w.grid, w.frame), spec);
+      if (slope > vehicles::kMaxUgvStartSlopeDeg) {
+        std::ostringstream m;
+        m.precision(1);
+        m << std::fixed << "vehicle '" << v.name << "': it cannot rest at its first mission waypoint: the ground under its"
+          << " wheels slopes " << slope << "° (at most " << vehicles::kMaxUgvStartSlopeDeg << "°); move the waypoint";
+        throw InputError(m.str());
+      }
+    }
     specs.push_back(std::move(spec));
     index.push_back(k);
   }

@@ -231,3 +231,20 @@ TEST(Cli, FolderAsSceneAndScanToStdout) {
 }
 
 }  // namespace marssim::app
+
+namespace marssim::app {
+
+// A UGV whose start it cannot rest on is refused when the scene loads, naming
+// the slope (it used to be dropped there and tumble).
+TEST(Cli, UgvStartTooSteepToRestOnIsRefused) {
+  TempDir dir;
+  const std::string flat = "generate: {size_m: [20, 20], resolution_m: 0.5}";
+  std::string steep = PhysicsScene("mars", "mars_quad");
+  steep.replace(steep.find(flat), flat.size(), "generate: {size_m: [20, 20], resolution_m: 0.5, slope_east_deg: 40}");
+  ExpectOneLineError(RunScene(dir, steep), "vehicle 'rover': it cannot rest at its first mission waypoint: the ground under its wheels slopes 40.0°");
+  std::string gentle = PhysicsScene("mars", "mars_quad");
+  gentle.replace(gentle.find(flat), flat.size(), "generate: {size_m: [20, 20], resolution_m: 0.5, slope_east_deg: 20}");
+  EXPECT_EQ(RunScene(dir, gentle).exit_code, 0);
+}
+
+}  // namespace marssim::app

@@ -1,7 +1,11 @@
 // The README's default scene runs end to end and meets the laser accuracy bound.
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "test_support.hpp"
@@ -26,6 +30,28 @@ TEST(MarsDefaultScene, RunsAndWritesEveryOutput) {
   for (const auto& v : s["vehicles"]) {
     EXPECT_GT(v["points"].get<int>(), 50000);
     EXPECT_LE(v["surface_distance"]["rms_m"].get<double>(), 0.02);
+  }
+  // The rover starts settled: its largest acceleration over the first 2 s stays
+  // within 1.5 g of Mars (it used to start tilted 49° on a rock, be thrown up
+  // and land at 29 g). Second differences of its 500 Hz truth over 10 ms.
+  {
+    std::ifstream tum(dir / "out/trajectories/ugv_truth.tum");
+    std::vector<Eigen::Vector4d> p;
+    std::string line;
+    while (std::getline(tum, line)) {
+      if (line[0] == '#') continue;
+      double t, x, y, z;
+      std::sscanf(line.c_str(), "%lf %lf %lf %lf", &t, &x, &y, &z);
+      if (t > 2.0) break;
+      p.emplace_back(t, x, y, z);
+    }
+    ASSERT_GT(p.size(), 900u);
+    double worst = 0.0;
+    for (std::size_t k = 5; k + 5 < p.size(); ++k) {
+      const double h = p[k + 5][0] - p[k][0];
+      worst = std::max(worst, ((p[k + 5] - 2 * p[k] + p[k - 5]).tail<3>() / (h * h)).norm());
+    }
+    EXPECT_LE(worst, 1.5 * 3.71) << worst;
   }
   // No meshes, no truth/meshes.ply: and `render --run` draws the run all the
   // same (it used to refuse the empty meshes.ply the run had written).

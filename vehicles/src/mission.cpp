@@ -29,16 +29,48 @@ double HeadingEnu(const Eigen::Vector3d& forward_T) { return std::atan2(forward_
 /// Start pose at heading ψ (from north): resting on the ground plane under the
 /// first waypoint (`z_offset` above it along its normal), or level at its agl
 /// when that is above 0.3 m (a UAV already flying).
-Eigen::Isometry3d StartPose(const TerrainSurface& ground, const VehicleSpec& v, double z_offset) {
+Eigen::Isometry3d StartPose(const TerrainSurface& ground, const VehicleSpec& v, double z_offset,
+                            const Eigen::Vector3d& n_ground = Eigen::Vector3d::Zero()) {
   const MissionWaypoint& w = v.mission.front();
-  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
-  const double h = ground.Height(w.xy_T.x(), w.xy_T.y(), &n).value_or(0.0);
+  Eigen::Vector3d n = n_ground.isZero() ? Eigen::Vector3d::UnitZ() : n_ground;
+  const double h = ground.Height(w.xy_T.x(), w.xy_T.y(), n_ground.isZero() ? &n : nullptr).value_or(0.0);
   if (w.agl_m > 0.3) n = Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d heading(std::sin(v.start_yaw_rad), std::cos(v.start_yaw_rad), 0.0);  // east, north
   const Eigen::Vector3d x = (heading - heading.dot(n) * n).normalized(), z = -n;
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() << x, z.cross(x), z;  // forward-right-down
   X.translation() = Eigen::Vector3d(w.xy_T.x(), w.xy_T.y(), h) + (w.agl_m > 0.3 ? w.agl_m : 0.0) * n + z_offset * n;
+  return X;
+}
+
+/// The least-squares plane z = a + b·dx + c·dy through the ground under a
+/// UGV's four wheels at its start (dx, dy from the first waypoint); a wheel off
+/// the DEM takes the height under the centre.
+Eigen::Vector3d StartPlane(const TerrainSurface& ground, const VehicleSpec& v, const UgvParams& p) {
+  const Eigen::Vector2d c = v.mission.front().xy_T;
+  const Eigen::Vector2d fwd(std::sin(v.start_yaw_rad), std::cos(v.start_yaw_rad)), right(fwd.y(), -fwd.x());
+  const double centre = ground.Height(c.x(), c.y()).value_or(0.0);
+  Eigen::Matrix<double, 4, 3> A;
+  Eigen::Vector4d z;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d d = ((k & 1) ? 0.5 : -0.5) * p.wheelbase_m * fwd + ((k & 2) ? 0.5 : -0.5) * p.track_m * right;
+    A.row(k) << 1.0, d.x(), d.y();
+    z[k] = ground.Height(c.x() + d.x(), c.y() + d.y()).value_or(centre);
+  }
+  return A.colPivHouseholderQr().solve(z);
+}
+
+Eigen::Vector3d PlaneNormal(const Eigen::Vector3d& plane) { return Eigen::Vector3d(-plane[1], -plane[2], 1.0).normalized(); }
+
+/// A UGV starts settled: its attitude is the plane through the ground under its
+/// four wheels (what the rocker-differential takes), not the normal of the one
+/// cell under its centre, which on a rock can lean 50°; its body sits on that
+/// plane at the wheels' free reach.
+Eigen::Isometry3d UgvStartPose(const TerrainSurface& ground, const VehicleSpec& v, const UgvParams& p) {
+  const Eigen::Vector3d plane = StartPlane(ground, v, p), n = PlaneNormal(plane);
+  Eigen::Isometry3d X = StartPose(ground, v, 0.0, n);
+  X.translation().z() = plane[0];
+  X.translation() += (0.5 * p.chassis_size_m.z() + p.suspension_travel_m + p.wheel_radius_m) * n;
   return X;
 }
 
@@ -99,8 +131,7 @@ class UgvDriver {
  public:
   UgvDriver(PhysicsWorld& world, const TerrainSurface& ground, const VehicleSpec& spec)
       : spec_(spec), params_(std::get<UgvParams>(spec.params)),
-        ugv_(world, params_, StartPose(ground, spec, 0.5 * params_.chassis_size_m.z() + params_.suspension_travel_m +
-                                                         params_.wheel_radius_m)),
+        ugv_(world, params_, UgvStartPose(ground, spec, params_)),
         path_(MissionPath(ground, spec, false)) {}
 
   void Control(double dt) {
@@ -324,6 +355,11 @@ std::vector<VehicleRun> SimulateMissions(PhysicsWorld& world, const std::vector<
     runs[k].energy_j = ugvs[k] ? ugvs[k]->ugv().energy_j() : quads[k]->quad().energy_j();
   }
   return runs;
+}
+
+double UgvStartSlopeDeg(const TerrainSurface& ground, const VehicleSpec& spec) {
+  const Eigen::Vector3d n = PlaneNormal(StartPlane(ground, spec, std::get<UgvParams>(spec.params)));
+  return core::RadToDeg(std::acos(std::clamp(n.z(), -1.0, 1.0)));
 }
 
 }  // namespace marssim::vehicles

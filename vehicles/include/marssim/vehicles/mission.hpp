@@ -49,6 +49,14 @@ struct VehicleRun {
   bool mission_complete = false;
 };
 
+/// The steepest ground a UGV may start on: it rests on regolith (μ ≈ 0.7,
+/// 35°) with margin. Scenes refuse steeper starts when they load.
+constexpr double kMaxUgvStartSlopeDeg = 30.0;
+
+/// Slope of the plane through the ground under a UGV's four wheels at its
+/// mission start [deg], the plane it starts settled on.
+double UgvStartSlopeDeg(const TerrainSurface& ground, const VehicleSpec& spec);
+
 /// Flies and drives every vehicle of `specs` through its mission in one Bullet
 /// world at `physics_rate_hz` for `duration_s`: UGVs with a pure-pursuit
 /// path follower (look-ahead max(0.6 m, 1.5 s·v)) and yaw-rate feedback,

@@ -214,7 +214,7 @@ void Simulation::WriteOutputs() {
 
 void Simulation::State::Write() {
   timer.Lap("lasers");
-  WriteInertialStreams(w, out);
+  const std::vector<Saturation> saturation = WriteInertialStreams(w, out);
   timer.Lap("inertial sensors");
 
   nlohmann::ordered_json summary;
@@ -276,6 +276,12 @@ void Simulation::State::Write() {
   nlohmann::ordered_json faults = nlohmann::ordered_json::array();
   for (const Fault& f : w.faults) faults.push_back({{"vehicle", f.vehicle}, {"t_s", f.t_s}, {"what", f.what}});
   summary["faults"] = faults;
+  nlohmann::ordered_json held = nlohmann::ordered_json::array();
+  for (const Saturation& s : saturation) {
+    held.push_back({{"vehicle", s.vehicle}, {"sensor", s.sensor}, {"samples", s.samples}, {"first_t_s", s.first_t_s},
+                    {"last_t_s", s.last_t_s}});
+  }
+  summary["saturation"] = held;
   summary["sim_time_s"] = w.config.duration_s;
   summary["wall_time_s"] = wall();
   summary["real_time_factor"] = w.config.duration_s / std::max(1e-9, wall());

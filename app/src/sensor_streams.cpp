@@ -74,8 +74,17 @@ sensors::ImuKinematics VehicleKinematics::At(Time t) const {
   return q;
 }
 
-void WriteInertialStreams(const World& w, const std::filesystem::path& out) {
+std::vector<Saturation> WriteInertialStreams(const World& w, const std::filesystem::path& out) {
   const Time end = core::FromSeconds(w.config.duration_s);
+  std::vector<Saturation> saturated;
+  auto note = [&](Saturation& s, bool held, Time t) {
+    if (!held) return;
+    if (s.samples++ == 0) s.first_t_s = core::ToSeconds(t);
+    s.last_t_s = core::ToSeconds(t);
+  };
+  auto keep = [&](const Saturation& s) {
+    if (s.samples > 0) saturated.push_back(s);
+  };
   for (const VehicleInstance& v : w.vehicles) {
     if (!v.imu && !v.barometer) continue;
     const std::filesystem::path dir = out / "sensors" / v.name;
@@ -85,25 +94,35 @@ void WriteInertialStreams(const World& w, const std::filesystem::path& out) {
       sensors::Imu imu(*v.imu, core::RandomStream::Derive(w.config.seed, v.name, "imu"));
       const OutputFile f = CreateOutputFile((dir / "imu.csv").string());
       std::fprintf(f.get(), "t_true_s,stamp_s,gx_radps,gy_radps,gz_radps,ax_mps2,ay_mps2,az_mps2\n");
+      Saturation gyro{v.name, "gyro"}, accel{v.name, "accelerometer"};
       for (Time t = imu.output_period(); t <= end; t += imu.output_period()) {
         const sensors::ImuReading r = imu.Sample(t, [&](Time ti) { return kinematics.At(ti); });
+        note(gyro, r.gyro_saturated, t);
+        note(accel, r.accel_saturated, t);
         std::fprintf(f.get(), "%.9f,%.9f,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e\n", core::ToSeconds(t),
                      core::ToSeconds(v.clock.Stamp(t)), r.gyro_radps.x(), r.gyro_radps.y(), r.gyro_radps.z(),
                      r.accel_mps2.x(), r.accel_mps2.y(), r.accel_mps2.z());
       }
+      keep(gyro);
+      keep(accel);
     }
     if (v.barometer) {
       sensors::Barometer baro(*v.barometer, core::RandomStream::Derive(w.config.seed, v.name, "barometer"));
       const OutputFile f = CreateOutputFile((dir / "baro.csv").string());
       std::fprintf(f.get(), "t_true_s,stamp_s,pressure_pa\n");
+      Saturation held{v.name, "barometer"};
       for (Time t = 0; t <= end; t += baro.period()) {
         // Altitude above the planet's datum: the map elevation of the body origin.
         const double h = w.frame.ToMap(v.truth.X_NB(t).translation()).z();
-        std::fprintf(f.get(), "%.9f,%.9f,%.6f\n", core::ToSeconds(t), core::ToSeconds(v.clock.Stamp(t)),
-                     baro.Read(core::Atmosphere(*w.planet, h).pressure_pa));
+        bool at_limit = false;
+        const double reading = baro.Read(core::Atmosphere(*w.planet, h).pressure_pa, &at_limit);
+        note(held, at_limit, t);
+        std::fprintf(f.get(), "%.9f,%.9f,%.6f\n", core::ToSeconds(t), core::ToSeconds(v.clock.Stamp(t)), reading);
       }
+      keep(held);
     }
   }
+  return saturated;
 }
 
 }  // namespace marssim::app

@@ -40,10 +40,12 @@ Barometer::Barometer(const BarometerConfig& config, core::RandomStream rng) : co
 
 core::Time Barometer::period() const { return core::FromSeconds(1.0 / config_.rate_hz); }
 
-double Barometer::Read(double p) {
+double Barometer::Read(double p, bool* saturated) {
   if (!config_.errors) return p;
   bias_pa_ += config_.drift_pa_per_sqrt_s * std::sqrt(1.0 / config_.rate_hz) * rng_.Normal();
-  const double y = std::clamp(p + bias_pa_ + config_.noise_sigma_pa * rng_.Normal(), 0.0, config_.full_scale_pa);
+  const double raw = p + bias_pa_ + config_.noise_sigma_pa * rng_.Normal();
+  if (saturated) *saturated = raw <= 0.0 || raw >= config_.full_scale_pa;
+  const double y = std::clamp(raw, 0.0, config_.full_scale_pa);
   return std::round(y / config_.resolution_pa) * config_.resolution_pa;
 }
 

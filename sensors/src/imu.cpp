@@ -129,7 +129,7 @@ void Imu::InitTriad(const TriadErrors& e, TriadState& s) {
   }
 }
 
-Eigen::Vector3d Imu::Corrupt(const Eigen::Vector3d& x, const TriadErrors& e, TriadState& s) {
+Eigen::Vector3d Imu::Corrupt(const Eigen::Vector3d& x, const TriadErrors& e, TriadState& s, bool* saturated) {
   const double dt = core::ToSeconds(period_);
   Eigen::Vector3d bias = s.turn_on;
   for (std::size_t k = 0; k < s.markov.size(); ++k) {
@@ -144,6 +144,7 @@ Eigen::Vector3d Imu::Corrupt(const Eigen::Vector3d& x, const TriadErrors& e, Tri
   // White noise of density N averaged over one output period: σ = N/√dt.
   for (int i = 0; i < 3; ++i) {
     y[i] += e.noise_density / std::sqrt(dt) * rng_.Normal();
+    *saturated = *saturated || std::abs(y[i]) >= e.range;
     y[i] = std::clamp(y[i], -e.range, e.range);
     if (e.resolution > 0.0) y[i] = std::round(y[i] / e.resolution) * e.resolution;
   }
@@ -166,8 +167,8 @@ ImuReading Imu::Sample(core::Time t_end, const std::function<ImuKinematics(core:
   out.gyro_radps = R_IB * w_sum / decimation_;
   out.accel_mps2 = R_IB * f_sum / decimation_;
   if (config_.errors) {
-    out.gyro_radps = Corrupt(out.gyro_radps, config_.model.gyro, gyro_);
-    out.accel_mps2 = Corrupt(out.accel_mps2, config_.model.accel, accel_);
+    out.gyro_radps = Corrupt(out.gyro_radps, config_.model.gyro, gyro_, &out.gyro_saturated);
+    out.accel_mps2 = Corrupt(out.accel_mps2, config_.model.accel, accel_, &out.accel_saturated);
   }
   return out;
 }

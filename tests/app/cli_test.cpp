@@ -4,6 +4,8 @@
 
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
+
 #include "test_support.hpp"
 
 namespace marssim::app {
@@ -245,6 +247,42 @@ TEST(Cli, UgvStartTooSteepToRestOnIsRefused) {
   std::string gentle = PhysicsScene("mars", "mars_quad");
   gentle.replace(gentle.find(flat), flat.size(), "generate: {size_m: [20, 20], resolution_m: 0.5, slope_east_deg: 20}");
   EXPECT_EQ(RunScene(dir, gentle).exit_code, 0);
+}
+
+}  // namespace marssim::app
+
+namespace marssim::app {
+
+// A sensor held at the end of its range is reported in summary.json with its
+// sample count and first and last times (nothing used to say so).
+TEST(Cli, SaturatedSensorsAreReportedInTheSummary) {
+  TempDir dir;
+  WriteFile(dir / "s.yaml", R"(name: spin
+planet: mars
+duration_s: 0.5
+terrain:
+  generate: {size_m: [20, 20], resolution_m: 0.5}
+vehicles:
+  - name: top
+    kind: uav
+    imu: {model: adis16488, rate_hz: 200}
+    trajectory:                  # 900 deg/s about the vertical, twice the gyro's range
+      - {t_s: 0.0, east_north_m: [10, 10], agl_m: 2}
+      - {t_s: 0.1, east_north_m: [10, 10], agl_m: 2, yaw_deg: 90}
+      - {t_s: 0.2, east_north_m: [10, 10], agl_m: 2, yaw_deg: 180}
+      - {t_s: 0.3, east_north_m: [10, 10], agl_m: 2, yaw_deg: 270}
+      - {t_s: 0.4, east_north_m: [10, 10], agl_m: 2, yaw_deg: 360}
+)");
+  const auto r = RunMarssim({"run", dir / "s.yaml", "--out", dir / "out", "--no-progress"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(marssim::testing::ReadFile(dir / "out/summary.json"));
+  ASSERT_EQ(summary["saturation"].size(), 1u) << summary["saturation"].dump();
+  const auto& s = summary["saturation"][0];
+  EXPECT_EQ(s["vehicle"], "top");
+  EXPECT_EQ(s["sensor"], "gyro");
+  EXPECT_GT(s["samples"].get<int>(), 50);
+  EXPECT_LT(s["first_t_s"].get<double>(), 0.05);
+  EXPECT_GT(s["last_t_s"].get<double>(), 0.35);
 }
 
 }  // namespace marssim::app

@@ -26,6 +26,7 @@ TEST(MarsDefaultScene, RunsAndWritesEveryOutput) {
   const auto s = nlohmann::json::parse(marssim::testing::ReadFile(dir / "out/summary.json"));
   EXPECT_EQ(s["planet"], "mars");
   EXPECT_TRUE(s["faults"].empty());
+  EXPECT_TRUE(s["saturation"].empty()) << s["saturation"].dump();
   EXPECT_NE(s["map_crs"].get<std::string>().find("Mars"), std::string::npos);
   for (const auto& v : s["vehicles"]) {
     EXPECT_GT(v["points"].get<int>(), 50000);

@@ -173,4 +173,20 @@ TEST(Imu, SaturatesAtItsRangeAndIsDeterministic) {
   EXPECT_THROW(ImuPreset("mpu6050"), core::InputError);
 }
 
+// Each sample says whether a triad was held at its range, so runs can report it.
+TEST(Imu, FlagsTheSamplesHeldAtItsRange) {
+  ImuConfig c;
+  c.model = ImuPreset("adis16488");
+  Imu imu(c, core::RandomStream(3));
+  ImuKinematics fast, calm;
+  fast.w_IB_B = Eigen::Vector3d(0, 0, core::DegToRad(600));
+  calm.f_B = Eigen::Vector3d(0, 0, -3.71);
+  const ImuReading spinning = imu.Sample(imu.output_period(), [&](core::Time) { return fast; });
+  EXPECT_TRUE(spinning.gyro_saturated);
+  EXPECT_FALSE(spinning.accel_saturated);
+  const ImuReading resting = imu.Sample(2 * imu.output_period(), [&](core::Time) { return calm; });
+  EXPECT_FALSE(resting.gyro_saturated);
+  EXPECT_FALSE(resting.accel_saturated);
+}
+
 }  // namespace marssim::sensors

@@ -1,5 +1,7 @@
 #pragma once
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "marssim/app/world.hpp"
 
@@ -22,8 +24,16 @@ class VehicleKinematics {
   std::vector<Sample> samples_;
 };
 
+/// A sensor held at the end of its range during a run (summary.json: `saturation`).
+struct Saturation {
+  std::string vehicle, sensor;  // sensor: gyro, accelerometer or barometer
+  std::size_t samples = 0;
+  double first_t_s = 0.0, last_t_s = 0.0;
+};
+
 /// Writes OUT/sensors/<vehicle>/imu.csv and baro.csv for every vehicle that has
-/// those sensors; the first two columns are t_true_s and stamp_s.
-void WriteInertialStreams(const World& world, const std::filesystem::path& out_dir);
+/// those sensors; the first two columns are t_true_s and stamp_s. Returns every
+/// sensor that saturated, with its sample count and first and last times.
+std::vector<Saturation> WriteInertialStreams(const World& world, const std::filesystem::path& out_dir);
 
 }  // namespace marssim::app

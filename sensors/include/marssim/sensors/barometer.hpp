@@ -31,8 +31,9 @@ BarometerConfig BarometerPreset(const std::string& name);
 class Barometer {
  public:
   Barometer(const BarometerConfig& config, core::RandomStream rng);
-  /// The reading of the true pressure at one instant; sample at the config's rate.
-  double Read(double true_pressure_pa);
+  /// The reading of the true pressure at one instant; sample at the config's
+  /// rate. `saturated` (optional) says whether it was held at 0 or full scale.
+  double Read(double true_pressure_pa, bool* saturated = nullptr);
   core::Time period() const;
 
  private:

@@ -53,6 +53,8 @@ struct ImuReading {
   core::Time t_true = 0;                               // end of the averaging window
   Eigen::Vector3d gyro_radps = Eigen::Vector3d::Zero();  // in I
   Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();  // in I
+  bool gyro_saturated = false;                         // an axis held at ±range (datasheet: ±450 °/s)
+  bool accel_saturated = false;                        // an axis held at ±range (±18 g)
 };
 
 /// A running IMU (mutable: its biases evolve). Each output sample averages the
@@ -84,7 +86,7 @@ class Imu {
     double markov_sigma = 0.0;  // stationary σ of each Gauss–Markov component
   };
   void InitTriad(const TriadErrors& e, TriadState& s);
-  Eigen::Vector3d Corrupt(const Eigen::Vector3d& x, const TriadErrors& e, TriadState& s);
+  Eigen::Vector3d Corrupt(const Eigen::Vector3d& x, const TriadErrors& e, TriadState& s, bool* saturated);
 
   ImuConfig config_;
   core::RandomStream rng_;

@@ -8,6 +8,7 @@
 #include "marssim/core/error.hpp"
 #include "marssim/core/rotation.hpp"
 #include "marssim/core/yaml_reader.hpp"
+#include "marssim/terrain/dem_io.hpp"
 
 namespace marssim::app {
 namespace {
@@ -85,6 +86,11 @@ TerrainConfig LoadTerrain(const YamlReader& r) {
     c.west_m = sw[0];
     c.south_m = sw[1];
     c.crs = g.Text("crs", c.crs);
+    try {
+      terrain::CrsToWkt(c.crs);  // known, and projected (metres), or refused here with its line
+    } catch (const core::InputError& e) {
+      g.Fail("crs", e.what());
+    }
     c.base_elevation_m = g.Real("base_elevation_m", c.base_elevation_m, -1e4, 2.5e4);
     c.slope_east_deg = g.Real("slope_east_deg", 0.0, -60, 60);
     c.slope_north_deg = g.Real("slope_north_deg", 0.0, -60, 60);

@@ -60,6 +60,10 @@ std::string CrsToWkt(const std::string& user_text) {
     throw InputError("unknown CRS '" + user_text +
                      "': expected e.g. EPSG:32632, IAU_2015:49910, a PROJ string or WKT");
   }
+  if (srs.IsGeographic()) {
+    throw InputError("CRS '" + user_text + "' is geographic (latitude and longitude in degrees): a DEM needs a projected " +
+                     "CRS in metres, e.g. IAU_2015:49910 (Mars equirectangular) or a UTM zone such as EPSG:32632");
+  }
   char* wkt = nullptr;
   srs.exportToWkt(&wkt);
   std::string out = wkt ? wkt : "";
@@ -126,6 +130,15 @@ HeightGrid LoadDem(const std::string& path, int band_index) {
   georef.south_m = north_up ? gt[3] + (h - 0.5) * gt[5] : gt[3] + 0.5 * gt[5];
   const char* wkt = ds->GetProjectionRef();
   georef.crs_wkt = wkt ? wkt : "";
+  if (!georef.crs_wkt.empty()) {
+    // Posts in degrees would be taken as metres: 0.1° posts as 0.1 m, 1° of travel as 1 m.
+    OGRSpatialReference srs;
+    if (srs.importFromWkt(georef.crs_wkt.c_str()) == OGRERR_NONE && srs.IsGeographic()) {
+      throw InputError(path + ": the DEM is in geographic coordinates (CRS '" + CrsName(georef.crs_wkt) +
+                       "', posts in degrees); marssim needs a projected CRS in metres: reproject it first, e.g. "
+                       "gdalwarp -t_srs IAU_2015:49910 (Mars equirectangular) or to a UTM zone (Earth)");
+    }
+  }
 
   HeightGrid grid(w, h, georef, std::round(sum / static_cast<double>(valid)));
   for (int r = 0; r < h; ++r) {

@@ -286,3 +286,23 @@ vehicles:
 }
 
 }  // namespace marssim::app
+
+#include "marssim/terrain/dem_io.hpp"
+
+namespace marssim::app {
+
+// A DEM with no CRS runs, but says that its latitude is taken as 0 (it used to
+// be silent).
+TEST(Cli, DemWithoutACrsSaysSo) {
+  TempDir dir;
+  terrain::HeightGrid grid(41, 41, terrain::GridGeoref{0.25, 0.25, 0.5, 0.5, ""}, 0.0);
+  for (int j = 0; j < 41; ++j)
+    for (int i = 0; i < 41; ++i) grid.at(i, j) = 0.0f;
+  terrain::WriteDem(grid, dir / "nocrs.tif");
+  WriteFile(dir / "s.yaml", Scene("dem: nocrs.tif"));
+  const auto r = RunMarssim({"run", dir / "s.yaml", "--out", dir / "o", "--no-progress"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: the terrain has no usable CRS: latitude 0 is assumed"), std::string::npos) << r.err;
+}
+
+}  // namespace marssim::app

@@ -134,3 +134,16 @@ TEST(SceneConfig, UnsafeReservedAndRepeatedNamesAreRefused) {
 }
 
 }  // namespace marssim::app
+
+namespace marssim::app {
+
+// A generated DEM in a geographic CRS used to put "latitude_deg: 2020" in the
+// summary: refused where the key is written.
+TEST(SceneConfig, GeographicCrsForAGeneratedDemIsRefused) {
+  const std::string e = ErrorOf(Replace(kMinimal, "generate: {size_m: [20, 20], resolution_m: 0.5}",
+                                        "generate: {size_m: [20, 20], resolution_m: 0.5, crs: \"EPSG:4326\"}"));
+  EXPECT_NE(e.find("crs"), std::string::npos) << e;
+  EXPECT_NE(e.find("is geographic"), std::string::npos) << e;
+}
+
+}  // namespace marssim::app

@@ -111,3 +111,30 @@ TEST(LoadDem, MissingFakeAndTruncatedFilesAreRefused) {
 }
 
 }  // namespace marssim::terrain
+
+namespace marssim::terrain {
+
+// Posts in degrees used to be taken as metres (0.1° posts reported as 0.1 m):
+// a geographic DEM, or a geographic CRS asked for a generated one, is refused,
+// naming the CRS and the fix.
+TEST(LoadDem, GeographicDemsAreRefusedNamingTheCrsAndTheFix) {
+  TempDir dir;
+  GridGeoref g{77.5, 18.4, 0.1, 0.1,
+               "GEOGCS[\"WGS 84\",DATUM[\"WGS_1984\",SPHEROID[\"WGS 84\",6378137,298.257223563]],"
+               "PRIMEM[\"Greenwich\",0],UNIT[\"degree\",0.0174532925199433]]"};
+  HeightGrid grid(8, 8, g, -2600.0);
+  for (int j = 0; j < 8; ++j)
+    for (int i = 0; i < 8; ++i) grid.at(i, j) = 0.0f;
+  WriteDem(grid, dir / "lonlat.tif");
+  const std::string e = ErrorOf(dir / "lonlat.tif");
+  EXPECT_NE(e.find("geographic coordinates (CRS 'WGS 84'"), std::string::npos) << e;
+  EXPECT_NE(e.find("gdalwarp"), std::string::npos) << e;
+  try {
+    CrsToWkt("EPSG:4326");
+    ADD_FAILURE() << "EPSG:4326 accepted";
+  } catch (const core::InputError& x) {
+    EXPECT_NE(std::string(x.what()).find("is geographic"), std::string::npos) << x.what();
+  }
+}
+
+}  // namespace marssim::terrain

@@ -25,6 +25,10 @@ void RunCommand(const RunCommandOptions& o) {
   }));
   const World& world = *world_owner;
   progress.Done();
+  if (!world.latitude_known) {
+    std::cerr << "marssim: warning: the terrain has no usable CRS: latitude 0 is assumed for the planet's rotation"
+                 " (summary.json: latitude_from_crs false)\n";
+  }
   for (const Fault& f : world.faults) {
     std::cerr << "marssim: fault: vehicle '" << f.vehicle << "' at t = " << f.t_s << " s " << f.what << "\n";
   }

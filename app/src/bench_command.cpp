@@ -70,6 +70,11 @@ void BenchRaycast(const BenchRaycastOptions& o) {
   const terrain::RayScene scene(grid, frame, {});
   const double embree_build_s = Since(t);
   t = Clock::now();
+  if (const std::size_t holes = grid.Stats().nodata_count; holes > 0) {
+    // Bullet's heightfield, the baseline, has no holes.
+    throw core::InputError("bench raycast: the DEM has " + std::to_string(holes) +
+                           " no-data posts, and the Bullet baseline needs a DEM without holes; crop it to its valid part");
+  }
   const vehicles::PhysicsWorld bullet(grid, frame, core::Mars());
   const double bullet_build_s = Since(t);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "marssim/core/error.hpp"
@@ -181,7 +182,17 @@ HeightGrid Resample(const HeightGrid& coarse, double west, double south, double 
                     double resolution) {
   if (!(east > west && north > south)) throw core::InputError("terrain crop: empty window");
   if (!coarse.Contains(west, south) || !coarse.Contains(east, north)) {
-    throw core::InputError("terrain crop window leaves the DEM");
+    // Name both extents: the user has only the numbers to go on.
+    auto fixed = [](double v) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.1f", v);
+      return std::string(b);
+    };
+    const GridGeoref& g = coarse.georef();
+    throw core::InputError("terrain crop window [" + fixed(west) + ", " + fixed(south) + ", " + fixed(east) + ", " +
+                           fixed(north) + "] (west, south, east, north) leaves the DEM, whose posts span [" +
+                           fixed(g.west_m) + ", " + fixed(g.south_m) + ", " + fixed(coarse.east_edge_m()) + ", " +
+                           fixed(coarse.north_edge_m()) + "]");
   }
   const int w = static_cast<int>(std::floor((east - west) / resolution)) + 1;
   const int h = static_cast<int>(std::floor((north - south) / resolution)) + 1;

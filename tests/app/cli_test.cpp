@@ -306,3 +306,21 @@ TEST(Cli, DemWithoutACrsSaysSo) {
 }
 
 }  // namespace marssim::app
+
+namespace marssim::app {
+
+// Messages that name the right problem: a crop window off the DEM gives both
+// extents (it gave none), and the raycast benchmark on a DEM with holes talks
+// about its baseline (it talked about vehicle physics).
+TEST(Cli, CropOffTheDemAndBenchOnADemWithHolesNameTheirProblem) {
+  TempDir dir;
+  const std::string ares = marssim::testing::SharedDtmDir() + "/Ares4_Marth_Crater_3557E_126N_ngate_03_lowres.cub";
+  WriteFile(dir / "s.yaml", Scene("dem: \"" + ares + "\"\n  crop_m: [0, 0, 100, 100]"));
+  ExpectOneLineError(RunMarssim({"run", dir / "s.yaml", "--out", dir / "o"}),
+                     "terrain crop window [0.0, 0.0, 100.0, 100.0] (west, south, east, north) leaves the DEM, whose posts span [");
+  const auto r = RunMarssim({"bench", "raycast", "--dem", ares, "--rays", "10"});
+  ExpectOneLineError(r, "the Bullet baseline needs a DEM without holes");
+  EXPECT_EQ(r.err.find("vehicle physics"), std::string::npos) << r.err;
+}
+
+}  // namespace marssim::app

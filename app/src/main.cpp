@@ -210,15 +210,20 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("marssim ") + MARSSIM_VERSION + " (git " + MARSSIM_GIT_REVISION + ")");
   if (argc > 1 && argv[1][0] != '-') {
-    const std::vector<std::string> commands{"run", "scan", "terrain", "bench", "imu", "baro", "render", "view"};
+    const std::vector<std::string> commands{"run", "check", "scan", "terrain", "bench", "imu", "baro", "render", "view"};
     if (std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
       std::cerr << "marssim: error: unknown command '" << argv[1]
-                << "' (commands: run, scan, terrain, bench, imu, baro, render, view; marssim --help)\n";
+                << "' (commands: run, check, scan, terrain, bench, imu, baro, render, view; marssim --help)\n";
       return 2;
     }
   }
   Cli cli;
   AddRun(app, cli);
+  std::string check_scene;
+  app.add_subcommand("check", "Load and validate a scene and print what it would run; runs nothing")
+      ->callback([&] { CheckCommand(check_scene); })
+      ->add_option("scene", check_scene, "Scene file (docs/scene-format.md)")
+      ->required();
   AddScan(app, cli);
   AddTerrain(app, cli);
   AddBench(app, cli);

@@ -324,3 +324,20 @@ TEST(Cli, CropOffTheDemAndBenchOnADemWithHolesNameTheirProblem) {
 }
 
 }  // namespace marssim::app
+
+namespace marssim::app {
+
+// `marssim check` validates a scene and says what it would run, doing no work.
+TEST(Cli, CheckValidatesAndDescribesWithoutRunning) {
+  TempDir dir;
+  WriteFile(dir / "s.yaml", Scene("generate: {size_m: [20, 20], resolution_m: 0.5}"));
+  const auto ok = RunMarssim({"check", dir / "s.yaml"});
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("scene 't' is valid"), std::string::npos) << ok.out;
+  EXPECT_NE(ok.out.find("ugv 'ugv': 1 scripted waypoints, laser 'l' (turret)"), std::string::npos) << ok.out;
+  WriteFile(dir / "bad.yaml", Scene("generate: {size_m: [20, 20], resolution_m: 0.5}", "-5"));
+  ExpectOneLineError(RunMarssim({"check", dir / "bad.yaml"}), "max_range_m");
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), std::filesystem::directory_iterator()), 2);
+}
+
+}  // namespace marssim::app

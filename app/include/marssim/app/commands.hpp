@@ -62,6 +62,9 @@ struct RunCommandOptions {
   bool force = false;  // replace an earlier run's outputs in a non-empty --out
 };
 void RunCommand(const RunCommandOptions& options);
+/// `marssim check SCENE`: loads and validates the scene (every key, as `run` does
+/// first) and prints what a run would simulate; builds and runs nothing.
+void CheckCommand(const std::string& scene);
 
 struct ImuStaticOptions {
   std::string model = "adis16488";

@@ -148,7 +148,9 @@ octomap::OcTree& OccupancyMapper::Tile(const TileIndex& index) {
 }
 
 void OccupancyMapper::Apply(const ScanUpdate& update) {
-  for (const ScanUpdate::Tile& t : update.tiles) ApplySortedUpdates(Tile(t.index), t.codes);
+  for (const ScanUpdate::Tile& t : update.tiles) {
+    if (!t.codes.empty()) ApplySortedUpdates(Tile(t.index), t.codes);  // no empty trees for tiles a scan missed
+  }
 }
 
 const octomap::OcTree& OccupancyMapper::tree() const {

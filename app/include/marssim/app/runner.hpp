@@ -20,7 +20,7 @@ struct LatestScan {
 };
 
 /// The mutable state of one run of a world (MuJoCo's mjData; the World is its
-/// mjModel): the scans simulated so far, each vehicle's cloud and map, and the
+/// mjModel): the scans simulated so far, each vehicle's cloud sample and map, and the
 /// merged map. It advances in time so that viewers and frame writers can look
 /// at it between steps; how far it is stepped at a time does not change any output.
 class Simulation {
@@ -39,6 +39,8 @@ class Simulation {
   double wall_s() const;  // since construction
 
   const World& world() const;
+  /// The vehicle's bounded cloud sample (evaluation.sample_*), append-only; the
+  /// whole cloud streams to clouds/<vehicle>.ply and is not kept.
   const std::vector<Eigen::Vector3d>& cloud_N(std::size_t vehicle) const;
   /// [vehicle][laser]
   const std::vector<std::vector<LatestScan>>& latest_scans() const;

@@ -21,6 +21,11 @@ if(MARSSIM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(MARSSIM_SANITIZE)
 endif()
+# Coverage for libFuzzer in every library a fuzz target links (clang only; see tests/CMakeLists.txt).
+option(MARSSIM_LIBFUZZER "Build the fuzz targets with libFuzzer (clang)" OFF)
+if(MARSSIM_LIBFUZZER)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 include(cmake/Dependencies.cmake)
 include(cmake/Module.cmake)

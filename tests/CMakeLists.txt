@@ -3,9 +3,9 @@ include(GoogleTest)
 # Test data that nobody here wrote lives in ../shared/data beside the checkout.
 set(MARSSIM_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of the shared real data")
 
-add_library(marssim_test_support STATIC support/test_support.cpp)
+add_library(marssim_test_support STATIC support/test_support.cpp support/warning_guard.cpp)
 target_include_directories(marssim_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(marssim_test_support PUBLIC GTest::gtest GTest::gtest_main marssim::core)
+target_link_libraries(marssim_test_support PUBLIC GTest::gtest marssim::core)
 target_compile_definitions(marssim_test_support PUBLIC
   MARSSIM_BINARY="$<TARGET_FILE:marssim>"
   MARSSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -33,28 +33,57 @@ function(marssim_test name)
   endif()
 endfunction()
 
-foreach(t time rotation frames random yaml_reader parallel pose_track atmosphere text_fields)
+# The warning guard (support/warning_guard.cpp) must fail a test that warns unexpectedly.
+add_executable(support_warning_guard_test support/warning_guard_test.cpp)
+target_link_libraries(support_warning_guard_test PRIVATE marssim_test_support marssim_octomap)
+add_test(NAME support_warning_guard_fails_on_warning
+         COMMAND support_warning_guard_test --gtest_filter=WarningGuard.UnexpectedOctomapWarningFailsTheTest)
+set_tests_properties(support_warning_guard_fails_on_warning PROPERTIES WILL_FAIL TRUE)
+add_test(NAME support_warning_guard_passes_expected
+         COMMAND support_warning_guard_test --gtest_filter=WarningGuard.ExpectedWarningPasses)
+
+foreach(t time rotation frames random yaml_reader parallel pose_track atmosphere text_fields error)
   marssim_test(core_${t}_test SOURCES core/${t}_test.cpp LIBS marssim::core)
 endforeach()
 marssim_test(comm_laser_scan_test SOURCES comm/laser_scan_test.cpp LIBS marssim::comm)
 marssim_test(comm_wire_test SOURCES comm/wire_test.cpp LIBS marssim::comm)
 
-# The wire decoder's fuzz target: a bounded mutation run in every test run
-# (MARSSIM_FUZZ_SECONDS), or libFuzzer itself with clang and MARSSIM_LIBFUZZER=ON.
-option(MARSSIM_LIBFUZZER "Build the wire fuzz target with libFuzzer (clang)" OFF)
-set(MARSSIM_FUZZ_SECONDS 15 CACHE STRING "Seconds the wire fuzz test runs")
-if(MARSSIM_LIBFUZZER)
-  add_executable(wire_fuzz comm/wire_fuzz.cpp)
-  target_compile_options(wire_fuzz PRIVATE -fsanitize=fuzzer,address)
-  target_link_options(wire_fuzz PRIVATE -fsanitize=fuzzer,address)
-  target_link_libraries(wire_fuzz PRIVATE marssim::comm)
-  add_test(NAME comm_wire_fuzz COMMAND wire_fuzz -max_total_time=${MARSSIM_FUZZ_SECONDS})
-else()
-  add_executable(wire_fuzz comm/wire_fuzz.cpp comm/wire_fuzz_driver.cpp)
-  target_link_libraries(wire_fuzz PRIVATE marssim::comm)
-  add_test(NAME comm_wire_fuzz COMMAND wire_fuzz ${MARSSIM_FUZZ_SECONDS} 1)
-endif()
-set_tests_properties(comm_wire_fuzz PROPERTIES TIMEOUT 300)
+# Fuzz targets (fuzz/*_fuzz.cpp, each an LLVMFuzzerTestOneInput): every test run
+# gives each a bounded mutation run of MARSSIM_FUZZ_SECONDS from its seed corpus
+# (fuzz/corpus/NAME/) with fuzz/fuzz_driver.cpp. With clang and
+# MARSSIM_LIBFUZZER=ON they are libFuzzer binaries instead, for long local runs:
+#   CXX=clang++ cmake -S . -B build-fuzz -DMARSSIM_SANITIZE=ON -DMARSSIM_LIBFUZZER=ON
+#   cmake --build build-fuzz --target scene_fuzz && build-fuzz/tests/scene_fuzz -max_total_time=600 \
+#     build-fuzz/tests/fuzz_corpus/scene_fuzz tests/fuzz/corpus/scene
+set(MARSSIM_FUZZ_SECONDS 15 CACHE STRING "Seconds each fuzz test runs")
+function(marssim_fuzz name)
+  cmake_parse_arguments(ARG "" "SOURCE;DRIVER;CORPUS" "LIBS" ${ARGN})
+  if(MARSSIM_LIBFUZZER)
+    # libFuzzer adds what it finds to its first corpus folder: a copy in the build tree.
+    add_executable(${name} ${ARG_SOURCE})
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    set(found ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus/${name})
+    file(MAKE_DIRECTORY ${found})
+    set(run -max_total_time=${MARSSIM_FUZZ_SECONDS} -seed=1 ${found})
+    if(ARG_CORPUS)
+      list(APPEND run ${CMAKE_CURRENT_SOURCE_DIR}/${ARG_CORPUS})
+    endif()
+  else()
+    add_executable(${name} ${ARG_SOURCE} ${ARG_DRIVER})
+    set(run ${MARSSIM_FUZZ_SECONDS} 1)
+    if(ARG_CORPUS)
+      set(run ${CMAKE_CURRENT_SOURCE_DIR}/${ARG_CORPUS} ${run})
+    endif()
+  endif()
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  add_test(NAME fuzz_${name} COMMAND ${name} ${run})
+  set_tests_properties(fuzz_${name} PROPERTIES TIMEOUT 300 ENVIRONMENT "${MARSSIM_TEST_ENVIRONMENT}")
+endfunction()
+# The wire decoder's driver makes its own seeds (valid frames) and mends CRCs.
+marssim_fuzz(wire_fuzz SOURCE comm/wire_fuzz.cpp DRIVER comm/wire_fuzz_driver.cpp LIBS marssim::comm marssim::core)
+marssim_fuzz(scene_fuzz SOURCE fuzz/scene_fuzz.cpp DRIVER fuzz/fuzz_driver.cpp CORPUS fuzz/corpus/scene LIBS marssim::app)
+marssim_fuzz(dem_fuzz SOURCE fuzz/dem_fuzz.cpp DRIVER fuzz/fuzz_driver.cpp CORPUS fuzz/corpus/dem LIBS marssim::terrain)
+marssim_fuzz(mesh_fuzz SOURCE fuzz/mesh_fuzz.cpp DRIVER fuzz/fuzz_driver.cpp CORPUS fuzz/corpus/mesh LIBS marssim::terrain)
 foreach(t height_grid dem_io procedural mesh ray_scene)
   marssim_test(terrain_${t}_test SOURCES terrain/${t}_test.cpp LIBS marssim::terrain)
 endforeach()
@@ -67,7 +96,7 @@ endforeach()
 foreach(t scan_projection occupancy_mapper)
   marssim_test(estimation_${t}_test SOURCES estimation/${t}_test.cpp LIBS marssim::estimation)
 endforeach()
-foreach(t scene_config evaluation outputs cli render_cli probe terrain_info sensor_commands)
+foreach(t scene_config evaluation outputs cli bad_input_catalogue render_cli probe terrain_info sensor_commands)
   marssim_test(app_${t}_test SOURCES app/${t}_test.cpp LIBS marssim::app)
 endforeach()
 # Rendering: pure parsers, then scene graphs drawn off-screen (no DISPLAY, Mesa's llvmpipe).

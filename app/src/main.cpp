@@ -14,6 +14,7 @@
 #include <iostream>
 #include <vector>
 
+#include "marssim/core/sanitizer_options.hpp"
 #include "marssim/app/commands.hpp"
 #include "marssim/core/error.hpp"
 #include "marssim/render/commands.hpp"
@@ -204,19 +205,13 @@ void AddRender(CLI::App& app, Cli& cli) {
 
 }  // namespace
 
+MARSSIM_SANITIZER_DEFAULT_OPTIONS()
+
 int main(int argc, char** argv) {
   if (argc > 1 && std::strcmp(argv[1], "view") == 0) ExecViewer(argc, argv);
   CLI::App app{"marssim: physics-based simulator of a Mars rover swarm and its on-board navigation and mapping"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("marssim ") + MARSSIM_VERSION + " (git " + MARSSIM_GIT_REVISION + ")");
-  if (argc > 1 && argv[1][0] != '-') {
-    const std::vector<std::string> commands{"run", "check", "scan", "terrain", "bench", "imu", "baro", "render", "view"};
-    if (std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
-      std::cerr << "marssim: error: unknown command '" << argv[1]
-                << "' (commands: run, check, scan, terrain, bench, imu, baro, render, view; marssim --help)\n";
-      return 2;
-    }
-  }
   Cli cli;
   AddRun(app, cli);
   std::string check_scene;
@@ -224,6 +219,8 @@ int main(int argc, char** argv) {
       ->callback([&] { CheckCommand(check_scene); })
       ->add_option("scene", check_scene, "Scene file (docs/scene-format.md)")
       ->required();
+  app.add_subcommand("presets", "List the vehicle and sensor presets a scene can name, with their figures")
+      ->callback(PrintPresets);
   AddScan(app, cli);
   AddTerrain(app, cli);
   AddBench(app, cli);
@@ -232,6 +229,19 @@ int main(int argc, char** argv) {
   AddRender(app, cli);
   app.add_subcommand("view", "Watch and steer a scene in a window (marssim view SCENE --help for its options)")
       ->allow_extras();
+  if (argc > 1 && argv[1][0] != '-') {
+    // CLI11 alone would say "A subcommand is required", which names nothing.
+    std::string names;
+    bool known = false;
+    for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; })) {
+      names += (names.empty() ? "" : ", ") + c->get_name();
+      known = known || c->get_name() == argv[1];
+    }
+    if (!known) {
+        std::cerr << "marssim: error: unknown command '" << argv[1] << "' (commands: " << names << "; marssim --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -8,7 +8,10 @@
 #include "marssim/core/error.hpp"
 #include "marssim/core/rotation.hpp"
 #include "marssim/core/yaml_reader.hpp"
+#include "marssim/sensors/barometer.hpp"
+#include "marssim/sensors/imu.hpp"
 #include "marssim/terrain/dem_io.hpp"
+#include "marssim/vehicles/quadrotor.hpp"
 
 namespace marssim::app {
 namespace {
@@ -82,6 +85,11 @@ TerrainConfig LoadTerrain(const YamlReader& r) {
     c.size_x_m = size[0];
     c.size_y_m = size[1];
     c.resolution_m = g.Real("resolution_m", c.resolution_m, 0.01, 1e4);
+    try {
+      c.Validate();
+    } catch (const core::InputError& e) {
+      g.Fail("resolution_m", e.what());
+    }
     const auto sw = g.Reals("south_west_m", {c.west_m, c.south_m}, -kBig, kBig);
     c.west_m = sw[0];
     c.south_m = sw[1];
@@ -162,7 +170,7 @@ LaserConfig LoadLaser(const YamlReader& r) {
 
 ImuSceneConfig LoadImu(const YamlReader& r) {
   ImuSceneConfig c;
-  c.model = r.Choice("model", c.model, {"adis16488", "adis16375"});
+  c.model = r.Choice("model", c.model, sensors::ImuPresetNames());
   c.rate_hz = r.Real("rate_hz", c.rate_hz, 1.0, 2460.0);
   const auto p = r.Reals("position_m", {0, 0, 0}, -100, 100);
   c.p_B_m = Eigen::Vector3d(p[0], p[1], p[2]);
@@ -175,7 +183,9 @@ ImuSceneConfig LoadImu(const YamlReader& r) {
 
 BarometerSceneConfig LoadBarometer(const YamlReader& r) {
   BarometerSceneConfig c;
-  c.preset = r.Choice("preset", "", {"", "mars", "earth"});
+  std::vector<std::string> presets = {""};  // "": the scene's planet
+  for (const auto& n : sensors::BarometerPresetNames()) presets.push_back(n);
+  c.preset = r.Choice("preset", "", presets);
   c.rate_hz = r.Real("rate_hz", c.rate_hz, 0.1, 1000.0);
   c.errors = r.Flag("errors", true);
   r.Finish();
@@ -195,7 +205,7 @@ ClockSceneConfig LoadClock(const YamlReader& r) {
 PhysicsSceneConfig LoadPhysics(const YamlReader& r, const std::string& kind) {
   PhysicsSceneConfig c;
   c.preset = kind == "ugv" ? r.Choice("preset", "jaguar4x4", {"jaguar4x4"})
-                           : r.Choice("preset", "mars_quad", {"pelican", "mars_quad"});
+                           : r.Choice("preset", "mars_quad", vehicles::QuadrotorPresetNames());
   auto opt = [&](const char* key, double lo, double hi) -> std::optional<double> {
     if (!r.Has(key)) return std::nullopt;
     return r.Real(key, lo, hi);
@@ -287,10 +297,7 @@ render::FrameSpec LoadFrames(const YamlReader& r, double duration_s) {
   return f;
 }
 
-}  // namespace
-
-SceneConfig LoadScene(const std::string& path) {
-  const YamlReader r = YamlReader::LoadFile(path);
+SceneConfig ReadScene(const YamlReader& r, const std::string& path) {
   SceneConfig s;
   s.file = path;
   s.name = r.Text("name");
@@ -336,6 +343,14 @@ SceneConfig LoadScene(const std::string& path) {
     names.push_back(v.name);
   }
   return s;
+}
+
+}  // namespace
+
+SceneConfig LoadScene(const std::string& path) { return ReadScene(YamlReader::LoadFile(path), path); }
+
+SceneConfig ParseScene(const std::string& yaml_text, const std::string& path) {
+  return ReadScene(YamlReader::Parse(yaml_text, path), path);
 }
 
 }  // namespace marssim::app

@@ -3,21 +3,39 @@
 #include <iostream>
 
 #include "marssim/app/commands.hpp"
+#include "marssim/core/error.hpp"
 #include "marssim/terrain/dem_io.hpp"
 #include "marssim/terrain/procedural.hpp"
 
 namespace marssim::app {
 
+// The header first, so that a DEM marssim cannot run on (geographic) is still
+// described, with the reason; a file that is no DEM at all is an error.
 void TerrainInfo(const std::string& path) {
+  const terrain::DemHeader header = terrain::ReadDemHeader(path);
+  nlohmann::ordered_json j;
+  j["file"] = path;
+  j["driver"] = header.driver;
+  j["width"] = header.width;
+  j["height"] = header.height;
+  j["bands"] = header.bands;
+  j["crs"] = terrain::CrsName(header.crs_wkt);
+  j["crs_geographic"] = header.crs_geographic;
+  if (header.crs_geographic) {
+    try {
+      terrain::LoadDem(path);
+    } catch (const core::InputError& e) {
+      j["usable"] = false;
+      j["problem"] = e.what();
+      std::cout << j.dump() << "\n";
+      return;
+    }
+  }
   const terrain::HeightGrid grid = terrain::LoadDem(path);
   const terrain::GridGeoref& g = grid.georef();
   const terrain::ElevationStats s = grid.Stats();
-  nlohmann::ordered_json j;
-  j["file"] = path;
-  j["width"] = grid.width();
-  j["height"] = grid.height();
+  j["usable"] = true;
   j["post_spacing_m"] = {g.spacing_x_m, g.spacing_y_m};
-  j["crs"] = terrain::CrsName(g.crs_wkt);
   // Upper-left corner of the upper-left pixel (GDAL's geotransform origin).
   j["origin"] = {g.west_m - 0.5 * g.spacing_x_m, grid.north_edge_m() + 0.5 * g.spacing_y_m};
   j["elevation_min_m"] = s.min_m;

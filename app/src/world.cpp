@@ -229,7 +229,11 @@ terrain::HeightGrid BuildTerrain(const TerrainConfig& c) {
   if (c.dem_path.empty()) return terrain::GenerateTerrain(c.generate);
   terrain::HeightGrid grid = terrain::LoadDem(c.dem_path, c.band);
   if (c.crop) {
-    grid = terrain::Resample(grid, c.crop_m[0], c.crop_m[1], c.crop_m[2], c.crop_m[3], c.crop_resolution_m);
+    try {
+      grid = terrain::Resample(grid, c.crop_m[0], c.crop_m[1], c.crop_m[2], c.crop_m[3], c.crop_resolution_m);
+    } catch (const core::InputError& e) {  // the window is only known to be wrong once the DEM is read
+      throw core::InputError(c.dem_path + ": key 'terrain.crop_m': " + e.what());
+    }
   }
   if (c.detail) terrain::AddProceduralDetail(grid, *c.detail);
   return grid;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "marssim/core/error.hpp"
@@ -34,16 +35,22 @@ std::string RangeText(double lo, double hi) {
 YamlReader YamlReader::LoadFile(const std::string& path) {
   // yaml-cpp reads a folder as a stream that fails mid-read ("basic_filebuf::underflow").
   if (std::filesystem::is_directory(path)) throw InputError(path + ": is a folder, expected a YAML scene file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return Parse(text.str(), path);
+}
+
+YamlReader YamlReader::Parse(const std::string& text, const std::string& file_name) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path + ": cannot open the file");
-  } catch (const YAML::ParserException& e) {
-    throw InputError(Position(path, e.mark) + ": YAML syntax error: " + e.msg);
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {  // DeepRecursion included
+    throw InputError(Position(file_name, e.mark) + ": YAML syntax error: " + e.msg);
   }
-  auto file = std::make_shared<const std::string>(path);
-  if (!root.IsMap()) throw InputError(path + ": expected a YAML mapping at the top level");
+  auto file = std::make_shared<const std::string>(file_name);
+  if (!root.IsMap()) throw InputError(file_name + ": expected a YAML mapping at the top level");
   return YamlReader(root, file, "", root.Mark());
 }
 

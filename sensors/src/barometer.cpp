@@ -15,6 +15,11 @@ void BarometerConfig::Validate() const {
   if (!(rate_hz > 0.0 && rate_hz <= 1000.0)) fail("rate_hz must be in (0, 1000]");
 }
 
+const std::vector<std::string>& BarometerPresetNames() {
+  static const std::vector<std::string> names = {"mars", "earth"};
+  return names;
+}
+
 BarometerConfig BarometerPreset(const std::string& name) {
   BarometerConfig c;
   double fs = 0.0;

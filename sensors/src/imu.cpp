@@ -82,6 +82,11 @@ double ModelAllanVariance(const TriadErrors& e, double markov_sigma, double tau)
   return v;
 }
 
+const std::vector<std::string>& ImuPresetNames() {
+  static const std::vector<std::string> names = {"adis16488", "adis16375"};
+  return names;
+}
+
 const ImuModel& ImuPreset(const std::string& name) {
   static const ImuModel a = [] {
     ImuModel m = Adis16488();

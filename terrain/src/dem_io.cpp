@@ -5,11 +5,13 @@
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 
+#include <unistd.h>
+
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <vector>
 
 #include "marssim/core/error.hpp"
@@ -43,7 +45,40 @@ bool IsNoData(double v, bool has_nodata, double nodata) {
   return !std::isfinite(v) || (has_nodata && v == nodata) || v < -1e30;
 }
 
+DatasetPtr OpenDem(const std::string& path) {
+  InitGdal();
+  VSIStatBufL stat;
+  if (VSIStatL(path.c_str(), &stat) != 0) throw InputError(path + ": DEM file does not exist");
+  if (VSI_ISDIR(stat.st_mode)) throw InputError(path + ": is a folder, expected a DEM file");
+  CPLErrorReset();
+  DatasetPtr ds(static_cast<GDALDataset*>(
+      GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
+  if (!ds) {
+    const char* msg = CPLGetLastErrorMsg();
+    throw InputError(path + ": not a readable DEM (" +
+                     (msg && *msg ? std::string(msg) : std::string("no raster format GDAL reads matches its content")) +
+                     ")");
+  }
+  return ds;
+}
+
+DemHeader HeaderOf(GDALDataset& ds) {
+  DemHeader h;
+  h.driver = ds.GetDriver() ? ds.GetDriver()->GetDescription() : "unknown";
+  h.width = ds.GetRasterXSize();
+  h.height = ds.GetRasterYSize();
+  h.bands = ds.GetRasterCount();
+  h.has_geotransform = ds.GetGeoTransform(h.geotransform) == CE_None;
+  const char* wkt = ds.GetProjectionRef();
+  h.crs_wkt = wkt ? wkt : "";
+  OGRSpatialReference srs;
+  h.crs_geographic = !h.crs_wkt.empty() && srs.importFromWkt(h.crs_wkt.c_str()) == OGRERR_NONE && srs.IsGeographic();
+  return h;
+}
+
 }  // namespace
+
+DemHeader ReadDemHeader(const std::string& path) { return HeaderOf(*OpenDem(path)); }
 
 std::string CrsName(const std::string& wkt) {
   if (wkt.empty()) return "unknown";
@@ -71,24 +106,49 @@ std::string CrsToWkt(const std::string& user_text) {
   return out;
 }
 
-HeightGrid LoadDem(const std::string& path, int band_index) {
-  InitGdal();
-  if (!std::filesystem::exists(path)) throw InputError(path + ": DEM file does not exist");
-  CPLErrorReset();
-  DatasetPtr ds(static_cast<GDALDataset*>(
-      GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
-  if (!ds) throw InputError(path + ": not a readable DEM (" + LastGdalError() + ")");
-  if (band_index < 1 || band_index > ds->GetRasterCount()) {
-    throw InputError(path + ": has " + std::to_string(ds->GetRasterCount()) + " band(s), band " +
+std::int64_t DemLimits::DefaultMaxPosts() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page_size = sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || page_size <= 0) return std::int64_t{1} << 32;
+  return static_cast<std::int64_t>(pages) * page_size / kLoadBytesPerPost;
+}
+
+HeightGrid LoadDem(const std::string& path, int band_index) { return LoadDem(path, band_index, DemLimits{}); }
+
+HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& limits) {
+  const DatasetPtr ds = OpenDem(path);
+  const DemHeader header = HeaderOf(*ds);
+  // Everything a header can get wrong is refused before a post is read.
+  if (band_index < 1 || band_index > header.bands) {
+    throw InputError(path + ": has " + std::to_string(header.bands) + " band(s), band " +
                      std::to_string(band_index) + " requested");
   }
-  const int w = ds->GetRasterXSize();
-  const int h = ds->GetRasterYSize();
+  const int w = header.width;
+  const int h = header.height;
   if (w < 2 || h < 2) throw InputError(path + ": a DEM needs at least 2 x 2 posts");
-  double gt[6];
-  if (ds->GetGeoTransform(gt) != CE_None) throw InputError(path + ": DEM has no geotransform");
+  const std::int64_t posts = static_cast<std::int64_t>(w) * h;
+  if (posts > limits.max_posts) {
+    std::ostringstream m;
+    m.precision(3);
+    m << path << ": " << w << " x " << h << " posts need about "
+      << static_cast<double>(posts) * DemLimits::kLoadBytesPerPost / 1e9 << " GB to load, more than the "
+      << static_cast<double>(limits.max_posts) * DemLimits::kLoadBytesPerPost / 1e9
+      << " GB allowed (physical memory); crop it first, e.g. gdal_translate -srcwin";
+    throw InputError(m.str());
+  }
+  if (!header.has_geotransform) throw InputError(path + ": DEM has no geotransform");
+  const double* gt = header.geotransform;
+  for (int k = 0; k < 6; ++k) {
+    if (!std::isfinite(gt[k])) throw InputError(path + ": the geotransform has a value that is not finite");
+  }
   if (gt[2] != 0.0 || gt[4] != 0.0) throw InputError(path + ": rotated DEMs are not supported");
   if (gt[1] <= 0.0 || gt[5] == 0.0) throw InputError(path + ": invalid post spacing in geotransform");
+  if (header.crs_geographic) {
+    // Posts in degrees would be taken as metres: 0.1° posts as 0.1 m, 1° of travel as 1 m.
+    throw InputError(path + ": the DEM is in geographic coordinates (CRS '" + CrsName(header.crs_wkt) +
+                     "', posts in degrees); marssim needs a projected CRS in metres: reproject it first, e.g. "
+                     "gdalwarp -t_srs IAU_2015:49910 (Mars equirectangular) or to a UTM zone (Earth)");
+  }
 
   GDALRasterBand* band = ds->GetRasterBand(band_index);
   std::vector<double> raw(static_cast<std::size_t>(w) * h);
@@ -128,17 +188,7 @@ HeightGrid LoadDem(const std::string& path, int band_index) {
   georef.spacing_y_m = std::abs(gt[5]);
   georef.west_m = gt[0] + 0.5 * gt[1];
   georef.south_m = north_up ? gt[3] + (h - 0.5) * gt[5] : gt[3] + 0.5 * gt[5];
-  const char* wkt = ds->GetProjectionRef();
-  georef.crs_wkt = wkt ? wkt : "";
-  if (!georef.crs_wkt.empty()) {
-    // Posts in degrees would be taken as metres: 0.1° posts as 0.1 m, 1° of travel as 1 m.
-    OGRSpatialReference srs;
-    if (srs.importFromWkt(georef.crs_wkt.c_str()) == OGRERR_NONE && srs.IsGeographic()) {
-      throw InputError(path + ": the DEM is in geographic coordinates (CRS '" + CrsName(georef.crs_wkt) +
-                       "', posts in degrees); marssim needs a projected CRS in metres: reproject it first, e.g. "
-                       "gdalwarp -t_srs IAU_2015:49910 (Mars equirectangular) or to a UTM zone (Earth)");
-    }
-  }
+  georef.crs_wkt = header.crs_wkt;
 
   HeightGrid grid(w, h, georef, std::round(sum / static_cast<double>(valid)));
   for (int r = 0; r < h; ++r) {

@@ -126,6 +126,8 @@ TriangleMesh LoadPly(const std::string& path, std::istream& in) {
   TriangleMesh mesh;
   for (const Element& e : elements) {
     const std::string where = path + ": element '" + e.name + "'";
+    // Each row must consume input, so a claimed count ends at the end of the file.
+    if (e.count > 0 && e.props.empty()) throw InputError(where + ": has rows but no properties");
     for (std::size_t k = 0; k < e.count; ++k) {
       double xyz[3] = {0, 0, 0};
       std::vector<long> face;
@@ -161,21 +163,30 @@ TriangleMesh LoadPly(const std::string& path, std::istream& in) {
 
 }  // namespace
 
+TriangleMesh ReadMesh(std::istream& in, const std::string& name) {
+  const auto dot = name.rfind('.');
+  const std::string ext = dot == std::string::npos ? "" : name.substr(dot + 1);
+  TriangleMesh mesh;
+  if (ext == "obj" || ext == "OBJ") {
+    mesh = LoadObj(name, in);
+  } else if (ext == "ply" || ext == "PLY") {
+    mesh = LoadPly(name, in);
+  } else {
+    throw InputError(name + ": unknown mesh format '." + ext + "' (expected .obj or .ply)");
+  }
+  if (mesh.triangles.empty()) throw InputError(name + ": mesh has no faces");
+  for (std::size_t k = 0; k < mesh.vertices.size(); ++k) {
+    if (!mesh.vertices[k].allFinite()) {
+      throw InputError(name + ": vertex " + std::to_string(k + 1) + " has a coordinate that is not finite");
+    }
+  }
+  return mesh;
+}
+
 TriangleMesh LoadMesh(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": mesh file cannot be opened");
-  const auto dot = path.rfind('.');
-  const std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
-  TriangleMesh mesh;
-  if (ext == "obj" || ext == "OBJ") {
-    mesh = LoadObj(path, in);
-  } else if (ext == "ply" || ext == "PLY") {
-    mesh = LoadPly(path, in);
-  } else {
-    throw InputError(path + ": unknown mesh format '." + ext + "' (expected .obj or .ply)");
-  }
-  if (mesh.triangles.empty()) throw InputError(path + ": mesh has no faces");
-  return mesh;
+  return ReadMesh(in, path);
 }
 
 TriangleMesh Transformed(const TriangleMesh& mesh, const Eigen::Isometry3d& X) {

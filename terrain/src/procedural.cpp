@@ -156,14 +156,26 @@ void AddProceduralDetail(HeightGrid& grid, const ProceduralDetail& detail) {
   AddRocks(grid, detail, rng);
 }
 
-HeightGrid GenerateTerrain(const TerrainGeneration& c) {
-  const int w = static_cast<int>(std::llround(c.size_x_m / c.resolution_m)) + 1;
-  const int h = static_cast<int>(std::llround(c.size_y_m / c.resolution_m)) + 1;
-  if (w < 2 || h < 2) throw core::InputError("generated terrain needs at least 2 x 2 posts");
-  if (static_cast<double>(w) * h > 1.2e9) {
-    throw core::InputError("generated terrain of " + std::to_string(w) + " x " + std::to_string(h) +
-                           " posts is too large (limit 1.2e9 posts)");
+int TerrainGeneration::width() const { return static_cast<int>(std::llround(size_x_m / resolution_m)) + 1; }
+int TerrainGeneration::height() const { return static_cast<int>(std::llround(size_y_m / resolution_m)) + 1; }
+
+void TerrainGeneration::Validate() const {
+  const double w = std::llround(size_x_m / resolution_m) + 1.0, h = std::llround(size_y_m / resolution_m) + 1.0;
+  auto text = [](double v) { return std::to_string(static_cast<long long>(v)); };
+  if (w < 2 || h < 2) {
+    throw core::InputError("a size of " + std::to_string(size_x_m) + " x " + std::to_string(size_y_m) +
+                           " m at this resolution gives " + text(w) + " x " + text(h) +
+                           " posts; a terrain needs at least 2 x 2");
   }
+  if (w * h > kMaxPosts) {
+    throw core::InputError(text(w) + " x " + text(h) + " posts is too large (limit 1.2e9 posts)");
+  }
+}
+
+HeightGrid GenerateTerrain(const TerrainGeneration& c) {
+  c.Validate();
+  const int w = c.width();
+  const int h = c.height();
   GridGeoref georef{c.west_m, c.south_m, c.resolution_m, c.resolution_m, CrsToWkt(c.crs)};
   HeightGrid grid(w, h, georef, c.base_elevation_m);
   const double ge = std::tan(core::DegToRad(c.slope_east_deg));

@@ -341,3 +341,26 @@ TEST(Cli, CheckValidatesAndDescribesWithoutRunning) {
 }
 
 }  // namespace marssim::app
+
+namespace marssim::app {
+
+// `marssim presets` lists every preset, and each name it lists is one a scene may use.
+TEST(Cli, PresetsListsEveryPresetTheSceneLoaderAccepts) {
+  const auto r = RunMarssim({"presets"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto listed = [&](const std::string& name) { return r.out.find("  " + name + " ") != std::string::npos; };
+  for (const char* name : {"jaguar4x4", "pelican", "mars_quad", "adis16488", "adis16375", "mars", "earth", "utm30lx",
+                           "fixed", "turret", "uav_vertical"}) {
+    EXPECT_TRUE(listed(name)) << name << " missing from:\n" << r.out;
+  }
+  EXPECT_NE(r.out.find("+-450 deg/s"), std::string::npos) << r.out;  // ADIS16488 datasheet gyro range
+  TempDir dir;
+  for (const char* model : {"adis16488", "adis16375"}) {
+    WriteFile(dir / "s.yaml", Scene("generate: {size_m: [20, 20], resolution_m: 0.5}") +
+                                  "    imu: {model: " + model + "}\n");
+    const auto c = RunMarssim({"check", dir / "s.yaml"});
+    EXPECT_EQ(c.exit_code, 0) << model << ": " << c.err;
+  }
+}
+
+}  // namespace marssim::app

@@ -98,7 +98,12 @@ void WriteWithGdal(const std::string& driver_name, const std::string& path) {
   GDALAllRegister();
   GDALDriver* driver = GetGDALDriverManager()->GetDriverByName(driver_name.c_str());
   ASSERT_NE(driver, nullptr);
-  GDALDataset* ds = driver->Create(path.c_str(), kPosts, kPosts, 1, GDT_Float32, nullptr);
+  // PDS4's label template has variables; unset ones are GDAL warnings.
+  const char* pds4_label[] = {"VAR_LOGICAL_IDENTIFIER=urn:marssim:test:plane", "VAR_TITLE=plane",
+                              "VAR_INVESTIGATION_AREA_NAME=marssim", "VAR_INVESTIGATION_AREA_LID_REFERENCE=urn:marssim:test",
+                              "VAR_OBSERVING_SYSTEM_NAME=marssim", "VAR_TARGET_TYPE=Planet", "VAR_TARGET=Mars", nullptr};
+  GDALDataset* ds = driver->Create(path.c_str(), kPosts, kPosts, 1, GDT_Float32,
+                                   driver_name == "PDS4" ? const_cast<char**>(pds4_label) : nullptr);
   ASSERT_NE(ds, nullptr);
   double gt[6] = {kWest, kSpacing, 0, kNorth, 0, -kSpacing};
   ds->SetGeoTransform(gt);

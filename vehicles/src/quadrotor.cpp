@@ -37,6 +37,11 @@ void QuadrotorParams::Validate(const std::string& v, const core::Planet& planet,
   }
 }
 
+const std::vector<std::string>& QuadrotorPresetNames() {
+  static const std::vector<std::string> names = {"pelican", "mars_quad"};
+  return names;
+}
+
 QuadrotorParams QuadrotorPreset(const std::string& name) {
   QuadrotorParams p;
   p.preset = name;

@@ -7,6 +7,9 @@
 
 namespace marssim::app {
 
+/// `marssim presets`: the vehicle and sensor presets, with the figures each sets.
+void PrintPresets();
+
 /// `marssim terrain info FILE`: one JSON object on stdout.
 void TerrainInfo(const std::string& path);
 

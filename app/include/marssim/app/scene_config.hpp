@@ -132,5 +132,8 @@ struct SceneConfig {
 /// Loads and validates a scene file; any problem is an InputError naming the
 /// file, line, column and key. Relative paths are resolved against the scene's folder.
 SceneConfig LoadScene(const std::string& path);
+/// The same, for scene text already in memory; relative paths resolve against
+/// `path`'s folder, and messages name `path`.
+SceneConfig ParseScene(const std::string& yaml_text, const std::string& path);
 
 }  // namespace marssim::app

@@ -17,6 +17,8 @@ class YamlReader {
  public:
   /// Parses a file; a syntax error names the file, line and column.
   static YamlReader LoadFile(const std::string& path);
+  /// Parses YAML text; messages name `file_name`.
+  static YamlReader Parse(const std::string& text, const std::string& file_name);
 
   const std::string& file() const { return *file_; }
   bool Has(const std::string& key) const;

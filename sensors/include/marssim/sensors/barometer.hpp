@@ -1,5 +1,6 @@
 #pragma once
 #include <string>
+#include <vector>
 
 #include "marssim/core/planet.hpp"
 #include "marssim/core/random.hpp"
@@ -26,6 +27,7 @@ struct BarometerConfig {
 
 /// "mars" or "earth".
 BarometerConfig BarometerPreset(const std::string& name);
+const std::vector<std::string>& BarometerPresetNames();
 
 /// A running barometer (its bias drifts).
 class Barometer {

@@ -4,6 +4,7 @@
 #include <array>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "marssim/core/random.hpp"
 #include "marssim/core/time.hpp"
@@ -34,6 +35,8 @@ struct ImuModel {
 
 /// "adis16488" or "adis16375"; anything else is an InputError naming the value.
 const ImuModel& ImuPreset(const std::string& name);
+/// The names ImuPreset knows, in the order `marssim presets` lists them.
+const std::vector<std::string>& ImuPresetNames();
 
 struct ImuConfig {
   ImuModel model;

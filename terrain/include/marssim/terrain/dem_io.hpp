@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <string>
 
 #include "marssim/terrain/height_grid.hpp"
@@ -13,7 +14,31 @@ namespace marssim::terrain {
 /// so one outlier post cannot move the datum (the mean of the valid posts).
 /// A file that is missing, unreadable, not georeferenced, rotated, or has no
 /// valid post is refused with an InputError naming the file.
+/// `path` may be any GDAL path, /vsimem/ and /vsizip/ included.
+struct DemLimits;
 HeightGrid LoadDem(const std::string& path, int band = 1);
+HeightGrid LoadDem(const std::string& path, int band, const DemLimits& limits);
+
+/// What a DEM header may claim before anything is read: a few bytes of header
+/// can claim a size no memory holds.
+struct DemLimits {
+  /// Loading holds about kLoadBytesPerPost per post at its peak; the default
+  /// allows what this machine's physical memory holds at that rate.
+  static constexpr int kLoadBytesPerPost = 12;  // the float64 read buffer and the float32 grid
+  std::int64_t max_posts = DefaultMaxPosts();
+  static std::int64_t DefaultMaxPosts();
+};
+
+/// What a DEM file's header says, read without its posts (`terrain info`).
+struct DemHeader {
+  std::string driver;  // GDAL's short name: GTiff, ISIS3, PDS, PDS4, ...
+  int width = 0, height = 0, bands = 0;
+  bool has_geotransform = false;
+  double geotransform[6] = {0, 1, 0, 0, 0, 1};  // GDAL's: origin, pixel size, rotation terms
+  std::string crs_wkt;                            // empty when the file has none
+  bool crs_geographic = false;                    // latitude/longitude in degrees: LoadDem refuses it
+};
+DemHeader ReadDemHeader(const std::string& path);
 
 /// Writes absolute elevations as float32 with the grid's CRS and geotransform.
 /// `driver` is a GDAL driver that can create files: "GTiff", "ISIS3" or "PDS4".

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,8 @@ struct TriangleMesh {
 /// (ascii or binary_little_endian; vertex x, y, z and a face vertex index list).
 /// Malformed files are an InputError naming the file and the line or element.
 TriangleMesh LoadMesh(const std::string& path);
+/// The same, from a stream; `name` gives the format (its extension) and names the input in messages.
+TriangleMesh ReadMesh(std::istream& in, const std::string& name);
 
 /// The mesh with every vertex mapped through X (p' = X·p).
 TriangleMesh Transformed(const TriangleMesh& mesh, const Eigen::Isometry3d& X);

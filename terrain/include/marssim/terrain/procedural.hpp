@@ -41,8 +41,16 @@ struct TerrainGeneration {
   double slope_east_deg = 0.0;   // tilt: elevation rises eastward at tan(slope)
   double slope_north_deg = 0.0;  // and northward at tan(slope)
   ProceduralDetail detail;
+
+  /// Posts per side: size / resolution + 1.
+  int width() const;
+  int height() const;
+  /// Throws an InputError unless the grid has 2 x 2 to kMaxPosts posts.
+  void Validate() const;
+  static constexpr double kMaxPosts = 1.2e9;
 };
 
+/// Throws an InputError when `config` does not Validate().
 HeightGrid GenerateTerrain(const TerrainGeneration& config);
 
 /// Adds craters, rocks and roughness to an existing grid (in place).

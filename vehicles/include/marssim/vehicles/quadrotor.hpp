@@ -1,6 +1,7 @@
 #pragma once
 #include <array>
 #include <string>
+#include <vector>
 
 #include "marssim/core/planet.hpp"
 #include "marssim/vehicles/ground_contact.hpp"
@@ -38,6 +39,7 @@ struct QuadrotorParams {
 /// 2800 rpm, tip Mach ≈ 0.6 in CO₂: thrust-to-weight 1.64 at Mars density;
 /// Ingenuity for scale: 1.8 kg, 0.6 m rotors at 2400–2700 rpm).
 QuadrotorParams QuadrotorPreset(const std::string& name);
+const std::vector<std::string>& QuadrotorPresetNames();
 
 class Quadrotor {
  public:

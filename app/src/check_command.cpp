@@ -1,9 +1,13 @@
 // `marssim check SCENE`: loads and validates a scene and says what a run of it
-// would do, without building the terrain or running anything.
+// would do, without building the terrain or running anything. It reads the
+// DEM's header (not its posts) and the meshes, so a missing or bad file is
+// refused here as `run` would refuse it.
 #include <iostream>
 
 #include "marssim/app/commands.hpp"
 #include "marssim/app/scene_config.hpp"
+#include "marssim/terrain/dem_io.hpp"
+#include "marssim/terrain/mesh.hpp"
 
 namespace marssim::app {
 
@@ -16,9 +20,16 @@ void CheckCommand(const std::string& scene) {
     std::cout << "generated, " << c.terrain.generate.size_x_m << " x " << c.terrain.generate.size_y_m << " m at "
               << c.terrain.generate.resolution_m << " m posts\n";
   } else {
-    std::cout << c.terrain.dem_path << (c.terrain.crop ? " (cropped)" : "") << "\n";
+    // The header is read and checked as a run would, before any post is read.
+    const terrain::DemHeader h = terrain::CheckDem(c.terrain.dem_path, c.terrain.band);
+    std::cout << c.terrain.dem_path << ", " << h.width << " x " << h.height << " posts of " << h.geotransform[1]
+              << " m, " << h.driver << ", CRS " << terrain::CrsName(h.crs_wkt) << (c.terrain.crop ? " (cropped)" : "")
+              << "\n";
   }
-  for (const MeshConfig& m : c.meshes) std::cout << "  mesh '" << m.name << "': " << m.file << "\n";
+  for (const MeshConfig& m : c.meshes) {
+    const terrain::TriangleMesh mesh = terrain::LoadMesh(m.file);  // small; a bad one is refused here
+    std::cout << "  mesh '" << m.name << "': " << m.file << ", " << mesh.triangles.size() << " triangles\n";
+  }
   for (const VehicleConfig& v : c.vehicles) {
     std::cout << "  " << v.kind << " '" << v.name << "': "
               << (v.mission.empty() ? std::to_string(v.trajectory.size()) + " scripted waypoints"

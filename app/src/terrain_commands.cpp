@@ -23,7 +23,7 @@ void TerrainInfo(const std::string& path) {
   j["crs_geographic"] = header.crs_geographic;
   if (header.crs_geographic) {
     try {
-      terrain::LoadDem(path);
+      terrain::CheckDem(path);
     } catch (const core::InputError& e) {
       j["usable"] = false;
       j["problem"] = e.what();

@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -76,9 +77,65 @@ DemHeader HeaderOf(GDALDataset& ds) {
   return h;
 }
 
+// Everything a header can get wrong, refused before a post is read.
+void ValidateHeader(const std::string& path, GDALDataset& ds, const DemHeader& header, int band_index,
+                    const DemLimits& limits) {
+  if (band_index < 1 || band_index > header.bands) {
+    throw InputError(path + ": has " + std::to_string(header.bands) + " band(s), band " +
+                     std::to_string(band_index) + " requested");
+  }
+  const int w = header.width;
+  const int h = header.height;
+  if (w < 2 || h < 2) throw InputError(path + ": a DEM needs at least 2 x 2 posts");
+  const std::int64_t posts = static_cast<std::int64_t>(w) * h;
+  if (posts > limits.max_posts) {
+    std::ostringstream m;
+    m.precision(3);
+    m << path << ": " << w << " x " << h << " posts need about "
+      << static_cast<double>(posts) * DemLimits::kLoadBytesPerPost / 1e9 << " GB to load, more than the "
+      << static_cast<double>(limits.max_posts) * DemLimits::kLoadBytesPerPost / 1e9
+      << " GB allowed (physical memory); crop it first, e.g. gdal_translate -srcwin";
+    throw InputError(m.str());
+  }
+  // GDAL reads whole blocks: a header may claim one block of gigabytes for a few posts.
+  int block_x = 0, block_y = 0;
+  GDALRasterBand* band = ds.GetRasterBand(band_index);
+  band->GetBlockSize(&block_x, &block_y);
+  const double block_bytes = static_cast<double>(block_x) * block_y * GDALGetDataTypeSizeBytes(band->GetRasterDataType()) *
+                             std::max(1, header.bands);  // pixel-interleaved files read every band's samples
+  const double budget_bytes = static_cast<double>(limits.max_posts) * DemLimits::kLoadBytesPerPost;
+  if (block_bytes > budget_bytes) {
+    std::ostringstream m;
+    m.precision(3);
+    m << path << ": its " << block_x << " x " << block_y << " blocks need " << block_bytes / 1e9
+      << " GB each, more than the " << budget_bytes / 1e9 << " GB allowed (physical memory)";
+    throw InputError(m.str());
+  }
+  if (!header.has_geotransform) throw InputError(path + ": DEM has no geotransform");
+  const double* gt = header.geotransform;
+  for (int k = 0; k < 6; ++k) {
+    if (!std::isfinite(gt[k])) throw InputError(path + ": the geotransform has a value that is not finite");
+  }
+  if (gt[2] != 0.0 || gt[4] != 0.0) throw InputError(path + ": rotated DEMs are not supported");
+  if (gt[1] <= 0.0 || gt[5] == 0.0) throw InputError(path + ": invalid post spacing in geotransform");
+  if (header.crs_geographic) {
+    // Posts in degrees would be taken as metres: 0.1° posts as 0.1 m, 1° of travel as 1 m.
+    throw InputError(path + ": the DEM is in geographic coordinates (CRS '" + CrsName(header.crs_wkt) +
+                     "', posts in degrees); marssim needs a projected CRS in metres: reproject it first, e.g. "
+                     "gdalwarp -t_srs IAU_2015:49910 (Mars equirectangular) or to a UTM zone (Earth)");
+  }
+}
+
 }  // namespace
 
 DemHeader ReadDemHeader(const std::string& path) { return HeaderOf(*OpenDem(path)); }
+
+DemHeader CheckDem(const std::string& path, int band, const DemLimits& limits) {
+  const DatasetPtr ds = OpenDem(path);
+  const DemHeader header = HeaderOf(*ds);
+  ValidateHeader(path, *ds, header, band, limits);
+  return header;
+}
 
 std::string CrsName(const std::string& wkt) {
   if (wkt.empty()) return "unknown";
@@ -113,43 +170,13 @@ std::int64_t DemLimits::DefaultMaxPosts() {
   return static_cast<std::int64_t>(pages) * page_size / kLoadBytesPerPost;
 }
 
-HeightGrid LoadDem(const std::string& path, int band_index) { return LoadDem(path, band_index, DemLimits{}); }
-
 HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& limits) {
   const DatasetPtr ds = OpenDem(path);
   const DemHeader header = HeaderOf(*ds);
-  // Everything a header can get wrong is refused before a post is read.
-  if (band_index < 1 || band_index > header.bands) {
-    throw InputError(path + ": has " + std::to_string(header.bands) + " band(s), band " +
-                     std::to_string(band_index) + " requested");
-  }
+  ValidateHeader(path, *ds, header, band_index, limits);
   const int w = header.width;
   const int h = header.height;
-  if (w < 2 || h < 2) throw InputError(path + ": a DEM needs at least 2 x 2 posts");
-  const std::int64_t posts = static_cast<std::int64_t>(w) * h;
-  if (posts > limits.max_posts) {
-    std::ostringstream m;
-    m.precision(3);
-    m << path << ": " << w << " x " << h << " posts need about "
-      << static_cast<double>(posts) * DemLimits::kLoadBytesPerPost / 1e9 << " GB to load, more than the "
-      << static_cast<double>(limits.max_posts) * DemLimits::kLoadBytesPerPost / 1e9
-      << " GB allowed (physical memory); crop it first, e.g. gdal_translate -srcwin";
-    throw InputError(m.str());
-  }
-  if (!header.has_geotransform) throw InputError(path + ": DEM has no geotransform");
   const double* gt = header.geotransform;
-  for (int k = 0; k < 6; ++k) {
-    if (!std::isfinite(gt[k])) throw InputError(path + ": the geotransform has a value that is not finite");
-  }
-  if (gt[2] != 0.0 || gt[4] != 0.0) throw InputError(path + ": rotated DEMs are not supported");
-  if (gt[1] <= 0.0 || gt[5] == 0.0) throw InputError(path + ": invalid post spacing in geotransform");
-  if (header.crs_geographic) {
-    // Posts in degrees would be taken as metres: 0.1° posts as 0.1 m, 1° of travel as 1 m.
-    throw InputError(path + ": the DEM is in geographic coordinates (CRS '" + CrsName(header.crs_wkt) +
-                     "', posts in degrees); marssim needs a projected CRS in metres: reproject it first, e.g. "
-                     "gdalwarp -t_srs IAU_2015:49910 (Mars equirectangular) or to a UTM zone (Earth)");
-  }
-
   GDALRasterBand* band = ds->GetRasterBand(band_index);
   std::vector<double> raw(static_cast<std::size_t>(w) * h);
   CPLErrorReset();

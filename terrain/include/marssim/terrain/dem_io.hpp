@@ -6,19 +6,6 @@
 
 namespace marssim::terrain {
 
-/// Loads band `band` of a DEM through GDAL: GeoTIFF, ISIS3 cubes, PDS3 .IMG with
-/// an attached label (the HiRISE DTM layout), PDS4, and anything else GDAL
-/// reads. CRS and geotransform are kept. No-data posts — the band's no-data
-/// value, NaN/inf, ISIS3/PDS special pixels (all below -1e30), and any
-/// elevation outside [kLowestElevation_m, kHighestElevation_m] — become holes,
-/// so one outlier post cannot move the datum (the mean of the valid posts).
-/// A file that is missing, unreadable, not georeferenced, rotated, or has no
-/// valid post is refused with an InputError naming the file.
-/// `path` may be any GDAL path, /vsimem/ and /vsizip/ included.
-struct DemLimits;
-HeightGrid LoadDem(const std::string& path, int band = 1);
-HeightGrid LoadDem(const std::string& path, int band, const DemLimits& limits);
-
 /// What a DEM header may claim before anything is read: a few bytes of header
 /// can claim a size no memory holds.
 struct DemLimits {
@@ -28,6 +15,17 @@ struct DemLimits {
   std::int64_t max_posts = DefaultMaxPosts();
   static std::int64_t DefaultMaxPosts();
 };
+
+/// Loads band `band` of a DEM through GDAL: GeoTIFF, ISIS3 cubes, PDS3 .IMG with
+/// an attached label (the HiRISE DTM layout), PDS4, and anything else GDAL
+/// reads. CRS and geotransform are kept. No-data posts — the band's no-data
+/// value, NaN/inf, ISIS3/PDS special pixels (all below -1e30), and any
+/// elevation outside [kLowestElevation_m, kHighestElevation_m] — become holes,
+/// so one outlier post cannot move the datum (the mean of the valid posts).
+/// A file that is missing, unreadable, not georeferenced, rotated, or has no
+/// valid post is refused with an InputError naming the file.
+/// `path` may be any GDAL path, /vsimem/ and /vsizip/ included.
+HeightGrid LoadDem(const std::string& path, int band = 1, const DemLimits& limits = DemLimits{});
 
 /// What a DEM file's header says, read without its posts (`terrain info`).
 struct DemHeader {
@@ -39,6 +37,9 @@ struct DemHeader {
   bool crs_geographic = false;                    // latitude/longitude in degrees: LoadDem refuses it
 };
 DemHeader ReadDemHeader(const std::string& path);
+/// The header, after every check LoadDem makes before it reads a post (band,
+/// size, memory, geotransform, CRS); an InputError names the problem.
+DemHeader CheckDem(const std::string& path, int band = 1, const DemLimits& limits = DemLimits{});
 
 /// Writes absolute elevations as float32 with the grid's CRS and geotransform.
 /// `driver` is a GDAL driver that can create files: "GTiff", "ISIS3" or "PDS4".

@@ -37,7 +37,8 @@ TEST_P(BaroInversion, RecoversAltitudeWithinTheDocumentedNoise) {
   std::printf("%s: altitude error %.3f m RMS (documented σ %.3f m)\n", planet.name.c_str(), std::sqrt(sum2 / runs), sigma_h);
 }
 
-INSTANTIATE_TEST_SUITE_P(Planets, BaroInversion, ::testing::Values(&core::Mars(), &core::Earth()));
+INSTANTIATE_TEST_SUITE_P(Planets, BaroInversion, ::testing::Values(&core::Mars(), &core::Earth()),
+                         [](const auto& info) { return std::string(info.param->name); });
 
 TEST(Barometer, ClampsToFullScaleAndQuantises) {
   BarometerConfig c = BarometerPreset("mars");

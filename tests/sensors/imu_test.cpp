@@ -115,7 +115,8 @@ TEST_P(ImuStatic, ReadsThePlanetsRotationAndGravityWithinTheNoise) {
               Mean(r.gyro[0]), Mean(r.gyro[1]), Mean(r.gyro[2]), w[0], w[1], w[2], f.norm());
 }
 
-INSTANTIATE_TEST_SUITE_P(Planets, ImuStatic, ::testing::Values(&core::Mars(), &core::Earth()));
+INSTANTIATE_TEST_SUITE_P(Planets, ImuStatic, ::testing::Values(&core::Mars(), &core::Earth()),
+                         [](const auto& info) { return std::string(info.param->name); });
 
 TEST(Imu, ErrorsOffIsTheIdealSensor) {
   ImuConfig c;

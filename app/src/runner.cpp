@@ -285,7 +285,11 @@ void Simulation::State::Write() {
   summary["sim_time_s"] = w.config.duration_s;
   summary["wall_time_s"] = wall();
   summary["real_time_factor"] = w.config.duration_s / std::max(1e-9, wall());
-  summary["wall_time_by_phase_s"] = timer.Json();
+  nlohmann::ordered_json phases;
+  for (const auto& [phase, s] : w.startup_phases_s) phases[phase] = s;
+  const nlohmann::ordered_json stepped = timer.Json();
+  for (const auto& [phase, s] : stepped.items()) phases[phase] = s;
+  summary["wall_time_by_phase_s"] = phases;
   // Last, and atomically: a folder without summary.json is visibly incomplete.
   const fs::path tmp = out / "summary.json.partial";
   {

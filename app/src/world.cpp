@@ -1,5 +1,6 @@
 #include "marssim/app/world.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -246,9 +247,15 @@ core::MapFrame FrameForGrid(const terrain::HeightGrid& grid) {
 
 World BuildWorld(const SceneConfig& config, const std::function<void(double)>& progress) {
   World w;
+  auto lap = [&w, last = std::chrono::steady_clock::now()](const char* phase) mutable {
+    const auto now = std::chrono::steady_clock::now();
+    w.startup_phases_s.emplace_back(phase, std::chrono::duration<double>(now - last).count());
+    last = now;
+  };
   w.config = config;
   w.planet = &core::PlanetByName(config.planet);
   w.grid = std::make_unique<terrain::HeightGrid>(BuildTerrain(config.terrain));
+  lap("load");
   w.frame = FrameForGrid(*w.grid);
   if (const auto lat = LatitudeOf(w.grid->georef().crs_wkt, w.frame.origin_M())) {
     w.latitude_rad = *lat;
@@ -262,6 +269,7 @@ World BuildWorld(const SceneConfig& config, const std::function<void(double)>& p
     w.meshes_M.push_back(terrain::Transformed(terrain::LoadMesh(m.file), X_MO));
   }
   w.scene = std::make_unique<terrain::RayScene>(*w.grid, w.frame, w.meshes_M);
+  lap("build");
   for (const VehicleConfig& v : config.vehicles) {
     std::vector<LaserInstance> lasers;
     for (const LaserConfig& l : v.lasers) lasers.push_back(MakeLaser(l));
@@ -275,6 +283,7 @@ World BuildWorld(const SceneConfig& config, const std::function<void(double)>& p
     w.vehicles.push_back(std::move(vi));
   }
   RunPhysics(w, progress);
+  lap("physics");
   return w;
 }
 

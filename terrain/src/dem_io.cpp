@@ -77,6 +77,50 @@ DemHeader HeaderOf(GDALDataset& ds) {
   return h;
 }
 
+/// How a band's raw samples become elevations [m]: no-data, ISIS3/PDS special
+/// pixels, scale and offset, and the planetary range (anything outside is no-data).
+struct PostRules {
+  explicit PostRules(GDALRasterBand& band) {
+    int has = 0;
+    nodata = band.GetNoDataValue(&has);
+    has_nodata = has != 0;
+    const double s = band.GetScale(&has);
+    scale = has ? s : 1.0;
+    const double o = band.GetOffset(&has);
+    offset = has ? o : 0.0;
+  }
+  /// The elevation of a raw sample, or NaN for a hole.
+  double Elevation(double raw) const {
+    if (IsNoData(raw, has_nodata, nodata)) return std::numeric_limits<double>::quiet_NaN();
+    const double v = raw * scale + offset;
+    if (!(v >= kLowestElevation_m && v <= kHighestElevation_m)) return std::numeric_limits<double>::quiet_NaN();
+    return v;
+  }
+  bool has_nodata = false;
+  double nodata = 0.0, scale = 1.0, offset = 0.0;
+};
+
+/// Calls row(r, samples) for every file row r in order, reading strips of whole
+/// blocks (about 32 MB) as float64: memory stays bounded whatever the DEM's size.
+template <typename RowFn>
+void ForEachStrip(const std::string& path, GDALRasterBand& band, int w, int h, RowFn row) {
+  int block_x = 0, block_y = 0;
+  band.GetBlockSize(&block_x, &block_y);
+  const int rows_per_32mb = std::max(1, (1 << 22) / w);
+  const int strip = std::max(1, block_y) * std::max(1, rows_per_32mb / std::max(1, block_y));
+  std::vector<double> buffer(static_cast<std::size_t>(w) * std::min(strip, h));
+  for (int r0 = 0; r0 < h; r0 += strip) {
+    const int n = std::min(strip, h - r0);
+    CPLErrorReset();
+    if (band.RasterIO(GF_Read, 0, r0, w, n, buffer.data(), w, n, GDT_Float64, 0, 0) != CE_None) {
+      throw InputError(path + ": cannot read rows " + std::to_string(r0) + " to " + std::to_string(r0 + n - 1) +
+                       " (block row " + std::to_string(r0 / std::max(1, block_y)) + " of " + std::to_string(block_x) +
+                       " x " + std::to_string(block_y) + " blocks): " + LastGdalError());
+    }
+    for (int r = 0; r < n; ++r) row(r0 + r, buffer.data() + static_cast<std::size_t>(r) * w);
+  }
+}
+
 // Everything a header can get wrong, refused before a post is read.
 void ValidateHeader(const std::string& path, GDALDataset& ds, const DemHeader& header, int band_index,
                     const DemLimits& limits) {
@@ -92,8 +136,8 @@ void ValidateHeader(const std::string& path, GDALDataset& ds, const DemHeader& h
     std::ostringstream m;
     m.precision(3);
     m << path << ": " << w << " x " << h << " posts need about "
-      << static_cast<double>(posts) * DemLimits::kLoadBytesPerPost / 1e9 << " GB to load, more than the "
-      << static_cast<double>(limits.max_posts) * DemLimits::kLoadBytesPerPost / 1e9
+      << static_cast<double>(posts) * DemLimits::kRunBytesPerPost / 1e9 << " GB in a run, more than the "
+      << static_cast<double>(limits.max_posts) * DemLimits::kRunBytesPerPost / 1e9
       << " GB allowed (physical memory); crop it first, e.g. gdal_translate -srcwin";
     throw InputError(m.str());
   }
@@ -103,7 +147,7 @@ void ValidateHeader(const std::string& path, GDALDataset& ds, const DemHeader& h
   band->GetBlockSize(&block_x, &block_y);
   const double block_bytes = static_cast<double>(block_x) * block_y * GDALGetDataTypeSizeBytes(band->GetRasterDataType()) *
                              std::max(1, header.bands);  // pixel-interleaved files read every band's samples
-  const double budget_bytes = static_cast<double>(limits.max_posts) * DemLimits::kLoadBytesPerPost;
+  const double budget_bytes = static_cast<double>(limits.max_posts) * DemLimits::kRunBytesPerPost;
   if (block_bytes > budget_bytes) {
     std::ostringstream m;
     m.precision(3);
@@ -167,7 +211,7 @@ std::int64_t DemLimits::DefaultMaxPosts() {
   const long pages = sysconf(_SC_PHYS_PAGES);
   const long page_size = sysconf(_SC_PAGESIZE);
   if (pages <= 0 || page_size <= 0) return std::int64_t{1} << 32;
-  return static_cast<std::int64_t>(pages) * page_size / kLoadBytesPerPost;
+  return static_cast<std::int64_t>(pages) * page_size / kRunBytesPerPost;
 }
 
 HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& limits) {
@@ -178,38 +222,47 @@ HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& lim
   const int h = header.height;
   const double* gt = header.geotransform;
   GDALRasterBand* band = ds->GetRasterBand(band_index);
-  std::vector<double> raw(static_cast<std::size_t>(w) * h);
-  CPLErrorReset();
-  if (band->RasterIO(GF_Read, 0, 0, w, h, raw.data(), w, h, GDT_Float64, 0, 0) != CE_None) {
-    throw InputError(path + ": cannot read the elevation data (" + LastGdalError() + ")");
-  }
-  int has_nodata = 0;
-  const double nodata = band->GetNoDataValue(&has_nodata);
-  int has_scale = 0, has_offset = 0;
-  const double scale = band->GetScale(&has_scale);
-  const double offset = band->GetOffset(&has_offset);
-
+  const PostRules rules(*band);
+  const bool north_up = gt[5] < 0.0;
+  // Posts go straight into the grid's one float buffer, as absolute elevations
+  // while the datum (the mean of the valid posts, summed in file order) is not
+  // known yet. That is exact when every elevation is a float already (float32,
+  // 8- and 16-bit integers, unscaled: the HiRISE DTMs); otherwise the file is
+  // read twice, once for the datum and once for the heights relative to it, so
+  // that float32 keeps the source's precision.
+  const GDALDataType type = band->GetRasterDataType();
+  const bool exact_in_float = (type == GDT_Float32 || type == GDT_Byte || type == GDT_Int16 || type == GDT_UInt16) &&
+                              rules.scale == 1.0 && rules.offset == 0.0;
+  const auto width = static_cast<std::size_t>(w);
+  auto grid_row = [&](int file_row) { return static_cast<std::size_t>(north_up ? h - 1 - file_row : file_row); };
+  std::vector<float> heights(width * h);
   double sum = 0.0;
   std::size_t valid = 0;
-  for (double& v : raw) {
-    if (IsNoData(v, has_nodata, nodata)) {
-      v = std::numeric_limits<double>::quiet_NaN();
-      continue;
+  ForEachStrip(path, *band, w, h, [&](int r, const double* posts) {
+    float* row = heights.data() + grid_row(r) * width;
+    for (std::size_t i = 0; i < width; ++i) {
+      const double v = rules.Elevation(posts[i]);
+      if (v == v) {
+        sum += v;
+        ++valid;
+      }
+      row[i] = static_cast<float>(v);
     }
-    v = v * (has_scale ? scale : 1.0) + (has_offset ? offset : 0.0);
-    if (!(v >= kLowestElevation_m && v <= kHighestElevation_m)) {  // not a surface any planet has: no-data
-      v = std::numeric_limits<double>::quiet_NaN();
-      continue;
-    }
-    sum += v;
-    ++valid;
-  }
+  });
   if (valid == 0) {
-    throw InputError(path + ": DEM has no valid post (all " + std::to_string(raw.size()) +
+    throw InputError(path + ": DEM has no valid post (all " + std::to_string(heights.size()) +
                      " posts are no-data)");
   }
+  const double datum = std::round(sum / static_cast<double>(valid));
+  if (exact_in_float) {
+    for (float& v : heights) v = static_cast<float>(static_cast<double>(v) - datum);
+  } else {
+    ForEachStrip(path, *band, w, h, [&](int r, const double* posts) {
+      float* row = heights.data() + grid_row(r) * width;
+      for (std::size_t i = 0; i < width; ++i) row[i] = static_cast<float>(rules.Elevation(posts[i]) - datum);
+    });
+  }
 
-  const bool north_up = gt[5] < 0.0;
   GridGeoref georef;
   georef.spacing_x_m = gt[1];
   georef.spacing_y_m = std::abs(gt[5]);
@@ -217,14 +270,7 @@ HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& lim
   georef.south_m = north_up ? gt[3] + (h - 0.5) * gt[5] : gt[3] + 0.5 * gt[5];
   georef.crs_wkt = header.crs_wkt;
 
-  HeightGrid grid(w, h, georef, std::round(sum / static_cast<double>(valid)));
-  for (int r = 0; r < h; ++r) {
-    const int j = north_up ? h - 1 - r : r;
-    for (int i = 0; i < w; ++i) {
-      grid.at(i, j) = static_cast<float>(raw[static_cast<std::size_t>(r) * w + i] - grid.datum_m());
-    }
-  }
-  return grid;
+  return HeightGrid(w, h, georef, datum, std::move(heights));
 }
 
 void WriteDem(const HeightGrid& grid, const std::string& path, const std::string& driver_name) {
@@ -248,16 +294,22 @@ void WriteDem(const HeightGrid& grid, const std::string& path, const std::string
   ds->SetGeoTransform(gt);
   GDALRasterBand* band = ds->GetRasterBand(1);
   band->SetNoDataValue(kNoDataValue);
-  std::vector<float> rows(static_cast<std::size_t>(w) * h);
-  for (int r = 0; r < h; ++r) {
-    const int j = h - 1 - r;
-    for (int i = 0; i < w; ++i) {
-      rows[static_cast<std::size_t>(r) * w + i] =
-          grid.valid(i, j) ? static_cast<float>(grid.elevation_m(i, j)) : static_cast<float>(kNoDataValue);
+  // Strips of rows, north first: no full-size copy of the grid.
+  const int strip = std::max(1, (1 << 22) / w);
+  std::vector<float> rows(static_cast<std::size_t>(w) * std::min(strip, h));
+  for (int r0 = 0; r0 < h; r0 += strip) {
+    const int n = std::min(strip, h - r0);
+    for (int r = 0; r < n; ++r) {
+      const int j = h - 1 - (r0 + r);
+      for (int i = 0; i < w; ++i) {
+        rows[static_cast<std::size_t>(r) * w + i] =
+            grid.valid(i, j) ? static_cast<float>(grid.elevation_m(i, j)) : static_cast<float>(kNoDataValue);
+      }
     }
-  }
-  if (band->RasterIO(GF_Write, 0, 0, w, h, rows.data(), w, h, GDT_Float32, 0, 0) != CE_None) {
-    throw InputError(path + ": cannot write (" + LastGdalError() + ")");
+    if (band->RasterIO(GF_Write, 0, r0, w, n, rows.data(), w, n, GDT_Float32, 0, 0) != CE_None) {
+      throw InputError(path + ": cannot write rows " + std::to_string(r0) + " to " + std::to_string(r0 + n - 1) + " (" +
+                       LastGdalError() + ")");
+    }
   }
 }
 

@@ -28,52 +28,113 @@ double LatticeGradient(std::int64_t x, std::int64_t y, std::uint64_t seed) {
   return static_cast<double>(h >> 11) * 0x1.0p-53 * 2.0 * core::kPi;
 }
 
-/// 2-D gradient noise (Perlin 1985), zero at lattice points, roughly unit amplitude.
-double GradientNoise(double x, double y, std::uint64_t seed) {
-  const double fx = std::floor(x), fy = std::floor(y);
-  const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
-  const double u = x - fx, v = y - fy;
-  auto dot = [&](std::int64_t cx, std::int64_t cy) {
-    const double a = LatticeGradient(cx, cy, seed);
-    return std::cos(a) * (x - cx) + std::sin(a) * (y - cy);
-  };
-  const double su = SmoothStep(u), sv = SmoothStep(v);
-  const double n0 = dot(ix, iy) + su * (dot(ix + 1, iy) - dot(ix, iy));
-  const double n1 = dot(ix, iy + 1) + su * (dot(ix + 1, iy + 1) - dot(ix, iy + 1));
-  return n0 + sv * (n1 - n0);
-}
+/// 2-D gradient noise (Perlin 1985), zero at lattice points, roughly unit
+/// amplitude, evaluated along a row of posts. The four corner gradients of the
+/// lattice cell are kept while consecutive posts stay in that cell (most do: a
+/// wavelength spans many posts), so each corner's hash, cos and sin is computed
+/// once per cell, not twice per post. The arithmetic per post is unchanged.
+class GradientNoise {
+ public:
+  explicit GradientNoise(std::uint64_t seed) : seed_(seed) {}
 
+  double operator()(double x, double y) {
+    const double fx = std::floor(x), fy = std::floor(y);
+    const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
+    if (!cached_ || ix != ix_ || iy != iy_) Fetch(ix, iy);
+    const double u = x - fx, v = y - fy;
+    auto dot = [&](int corner, std::int64_t cx, std::int64_t cy) {
+      return cos_[corner] * (x - cx) + sin_[corner] * (y - cy);
+    };
+    const double d00 = dot(0, ix, iy), d10 = dot(1, ix + 1, iy);
+    const double d01 = dot(2, ix, iy + 1), d11 = dot(3, ix + 1, iy + 1);
+    const double su = SmoothStep(u), sv = SmoothStep(v);
+    const double n0 = d00 + su * (d10 - d00);
+    const double n1 = d01 + su * (d11 - d01);
+    return n0 + sv * (n1 - n0);
+  }
+
+ private:
+  void Fetch(std::int64_t ix, std::int64_t iy) {
+    const std::int64_t corners[4][2] = {{ix, iy}, {ix + 1, iy}, {ix, iy + 1}, {ix + 1, iy + 1}};
+    for (int c = 0; c < 4; ++c) {
+      const double a = LatticeGradient(corners[c][0], corners[c][1], seed_);
+      cos_[c] = std::cos(a);
+      sin_[c] = std::sin(a);
+    }
+    ix_ = ix;
+    iy_ = iy;
+    cached_ = true;
+  }
+
+  std::uint64_t seed_;
+  bool cached_ = false;
+  std::int64_t ix_ = 0, iy_ = 0;
+  double cos_[4] = {}, sin_[4] = {};
+};
+
+/// Fractal roughness: octaves of wavelength λ_k and amplitude λ_k^H (Hurst
+/// exponent H), summed per post. Row j into out[0, width).
+class Roughness {
+ public:
+  Roughness(const HeightGrid& grid, const ProceduralDetail& d) : grid_(grid), d_(d) {
+    const double post = std::min(grid.georef().spacing_x_m, grid.georef().spacing_y_m);
+    for (double l = d.roughness_max_wavelength_m; l >= 2.0 * post; l *= 0.5) {
+      wavelengths_.push_back(l);
+      amplitudes_.push_back(std::pow(l, d.roughness_hurst));
+    }
+  }
+  bool empty() const { return wavelengths_.empty(); }
+
+  void Row(std::size_t j, double* out) const {
+    std::vector<GradientNoise> octaves;
+    for (std::size_t k = 0; k < wavelengths_.size(); ++k) octaves.emplace_back(d_.seed * 131 + k);
+    const double y = static_cast<double>(j) * grid_.georef().spacing_y_m;
+    for (int i = 0; i < grid_.width(); ++i) {
+      // Position relative to the grid so the pattern does not depend on map offsets' precision.
+      const double x = i * grid_.georef().spacing_x_m;
+      double z = 0.0;
+      for (std::size_t k = 0; k < wavelengths_.size(); ++k) {
+        z += amplitudes_[k] * octaves[k](x / wavelengths_[k], y / wavelengths_[k]);
+      }
+      out[i] = z;
+    }
+  }
+
+ private:
+  const HeightGrid& grid_;
+  const ProceduralDetail& d_;
+  std::vector<double> wavelengths_, amplitudes_;
+};
+
+/// Adds roughness scaled to the requested RMS. Two passes over the rows, so no
+/// full-size buffer is held: the first sums z and z² (in post order, so the
+/// sums do not depend on the thread count), the second recomputes z and adds it.
 void AddRoughness(HeightGrid& grid, const ProceduralDetail& d) {
   if (d.roughness_rms_m <= 0.0) return;
-  const double post = std::min(grid.georef().spacing_x_m, grid.georef().spacing_y_m);
-  std::vector<double> wavelengths;
-  for (double l = d.roughness_max_wavelength_m; l >= 2.0 * post; l *= 0.5) wavelengths.push_back(l);
-  if (wavelengths.empty()) return;
-  std::vector<double> noise(grid.heights().size());
-  const int w = grid.width();
-  core::ParallelFor(static_cast<std::size_t>(grid.height()), [&](std::size_t j) {
-    for (int i = 0; i < w; ++i) {
-      // Position relative to the grid so the pattern does not depend on map offsets' precision.
-      const double x = i * grid.georef().spacing_x_m, y = j * grid.georef().spacing_y_m;
-      double z = 0.0;
-      for (std::size_t k = 0; k < wavelengths.size(); ++k) {
-        z += std::pow(wavelengths[k], d.roughness_hurst) *
-             GradientNoise(x / wavelengths[k], y / wavelengths[k], d.seed * 131 + k);
-      }
-      noise[j * w + i] = z;
-    }
-  });
+  const Roughness roughness(grid, d);
+  if (roughness.empty()) return;
+  const auto w = static_cast<std::size_t>(grid.width());
+  const auto h = static_cast<std::size_t>(grid.height());
+  const std::size_t batch = std::max<std::size_t>(1, (std::size_t{1} << 22) / w);  // rows per 32 MB
+  std::vector<double> rows(batch * w);
   double sum = 0.0, sum2 = 0.0;
-  for (double z : noise) {
-    sum += z;
-    sum2 += z * z;
+  for (std::size_t j0 = 0; j0 < h; j0 += batch) {
+    const std::size_t n = std::min(batch, h - j0);
+    core::ParallelFor(n, [&](std::size_t r) { roughness.Row(j0 + r, rows.data() + r * w); });
+    for (std::size_t k = 0; k < n * w; ++k) {
+      sum += rows[k];
+      sum2 += rows[k] * rows[k];
+    }
   }
-  const double n = static_cast<double>(noise.size());
-  const double rms = std::sqrt(std::max(1e-30, sum2 / n - (sum / n) * (sum / n)));
-  const double gain = d.roughness_rms_m / rms, mean = sum / n;
-  for (std::size_t k = 0; k < noise.size(); ++k) {
-    grid.heights()[k] += static_cast<float>((noise[k] - mean) * gain);
-  }
+  const double count = static_cast<double>(w * h);
+  const double rms = std::sqrt(std::max(1e-30, sum2 / count - (sum / count) * (sum / count)));
+  const double gain = d.roughness_rms_m / rms, mean = sum / count;
+  core::ParallelFor(h, [&](std::size_t j) {
+    std::vector<double> z(w);
+    roughness.Row(j, z.data());
+    float* heights = grid.heights().data() + j * w;
+    for (std::size_t i = 0; i < w; ++i) heights[i] += static_cast<float>((z[i] - mean) * gain);
+  });
 }
 
 /// Simple-crater profile relative to the pre-impact surface, r = distance/radius:

@@ -23,10 +23,24 @@ TEST(MarsDefaultScene, RunsAndWritesEveryOutput) {
                         "frames/frame_0002_t00020.000.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / ("out/" + std::string(f)))) << f;
   }
-  const auto s = nlohmann::json::parse(marssim::testing::ReadFile(dir / "out/summary.json"));
+  const auto s = nlohmann::ordered_json::parse(marssim::testing::ReadFile(dir / "out/summary.json"));  // in file order
   EXPECT_EQ(s["planet"], "mars");
   EXPECT_TRUE(s["faults"].empty());
   EXPECT_TRUE(s["saturation"].empty()) << s["saturation"].dump();
+  // Start-up is timed too, first: the terrain's load, the raycaster's build, the vehicles' physics.
+  {
+    std::vector<std::string> phases;
+    for (const auto& [phase, seconds] : s["wall_time_by_phase_s"].items()) {
+      EXPECT_TRUE(seconds.is_number()) << phase;
+      phases.push_back(phase);
+    }
+    ASSERT_GE(phases.size(), 6u);
+    EXPECT_EQ(std::vector<std::string>(phases.begin(), phases.begin() + 3),
+              (std::vector<std::string>{"load", "build", "physics"}));
+    for (const char* p : {"lasers", "mapping", "writing"}) {
+      EXPECT_NE(std::find(phases.begin(), phases.end(), p), phases.end()) << p;
+    }
+  }
   EXPECT_NE(s["map_crs"].get<std::string>().find("Mars"), std::string::npos);
   for (const auto& v : s["vehicles"]) {
     EXPECT_GT(v["points"].get<int>(), 50000);

@@ -1,7 +1,9 @@
 #include "marssim/terrain/dem_io.hpp"
 
+#include <gdal_priv.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -135,6 +137,89 @@ TEST(LoadDem, GeographicDemsAreRefusedNamingTheCrsAndTheFix) {
   } catch (const core::InputError& x) {
     EXPECT_NE(std::string(x.what()).find("is geographic"), std::string::npos) << x.what();
   }
+}
+
+}  // namespace marssim::terrain
+
+namespace marssim::terrain {
+namespace {
+
+/// A GeoTIFF of `type` (with a scale and offset when given), written through GDAL.
+void WriteTyped(const std::string& path, GDALDataType type, const std::vector<double>& values, int w, int h,
+                double scale = 1.0, double offset = 0.0, char** options = nullptr) {
+  GDALAllRegister();
+  GDALDataset* ds = GetGDALDriverManager()->GetDriverByName("GTiff")->Create(path.c_str(), w, h, 1, type, options);
+  ASSERT_NE(ds, nullptr);
+  double gt[6] = {1000.0, 1.0, 0, 2000.0, 0, -1.0};
+  ds->SetGeoTransform(gt);
+  ds->SetProjection(CrsToWkt("IAU_2015:49910").c_str());
+  GDALRasterBand* band = ds->GetRasterBand(1);
+  if (scale != 1.0 || offset != 0.0) {
+    band->SetScale(scale);
+    band->SetOffset(offset);
+  }
+  std::vector<double> v = values;
+  ASSERT_EQ(band->RasterIO(GF_Write, 0, 0, w, h, v.data(), w, h, GDT_Float64, 0, 0), CE_None);
+  GDALClose(ds);
+}
+
+}  // namespace
+
+// The grid keeps heights relative to the datum in float32. Float32 sources are
+// read straight into that buffer; float64 and scaled sources are read twice so
+// that each height is rounded once, relative to the datum, keeping their precision.
+TEST(LoadDem, Float64AndScaledSourcesKeepTheirPrecisionRelativeToTheDatum) {
+  TempDir dir;
+  std::vector<double> v(4 * 3);
+  for (std::size_t k = 0; k < v.size(); ++k) v[k] = -2600.0 + 0.123456789 * static_cast<double>(k);
+  WriteTyped(dir / "f64.tif", GDT_Float64, v, 4, 3);
+  const HeightGrid g = LoadDem(dir / "f64.tif");
+  const double datum = g.datum_m();
+  EXPECT_EQ(datum, std::round(-2600.0 + 0.123456789 * 5.5));
+  for (int r = 0; r < 3; ++r) {
+    for (int i = 0; i < 4; ++i) {  // file row r is grid row 2 - r (north up)
+      EXPECT_EQ(g.at(i, 2 - r), static_cast<float>(v[static_cast<std::size_t>(r) * 4 + i] - datum)) << r << "," << i;
+    }
+  }
+  std::vector<double> counts(4 * 3);
+  for (std::size_t k = 0; k < counts.size(); ++k) counts[k] = 1000.0 + 7.0 * static_cast<double>(k);
+  WriteTyped(dir / "i16.tif", GDT_Int16, counts, 4, 3, 0.01, -3000.0);
+  const HeightGrid s = LoadDem(dir / "i16.tif");
+  EXPECT_EQ(s.at(1, 2), static_cast<float>(counts[1] * 0.01 - 3000.0 - s.datum_m()));
+}
+
+// A header may claim more posts than memory holds: refused, naming both sizes,
+// before anything is allocated.
+TEST(LoadDem, ADemTooLargeForMemoryIsRefusedNamingItsSizeAndTheLimit) {
+  TempDir dir;
+  WriteDem(MarsPlane(), dir / "plane.tif");
+  DemLimits limits;
+  limits.max_posts = 100;
+  try {
+    LoadDem(dir / "plane.tif", 1, limits);
+    ADD_FAILURE() << "200 posts loaded against a limit of 100";
+  } catch (const core::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("20 x 10 posts"), std::string::npos) << m;
+    EXPECT_NE(m.find("GB allowed"), std::string::npos) << m;
+  }
+}
+
+// Blocks that fail to read midway (here: a deflate stream cut short) name the
+// file and the rows and block row that failed.
+TEST(LoadDem, BlocksThatFailToReadNameTheFileAndTheBlock) {
+  TempDir dir;
+  std::vector<double> v(64 * 64);
+  for (std::size_t k = 0; k < v.size(); ++k) v[k] = -2600.0 + std::sin(0.37 * static_cast<double>(k)) * 50.0;
+  const char* options[] = {"COMPRESS=DEFLATE", "BLOCKYSIZE=8", nullptr};
+  WriteTyped(dir / "strips.tif", GDT_Float32, v, 64, 64, 1.0, 0.0, const_cast<char**>(options));
+  // Overwrite the middle of the file, which holds the strips' compressed data.
+  std::string bytes = marssim::testing::ReadFile(dir / "strips.tif");
+  for (std::size_t k = bytes.size() / 2; k < bytes.size() / 2 + 64; ++k) bytes[k] = '\x55';
+  marssim::testing::WriteFile(dir / "strips.tif", bytes);
+  const std::string e = ErrorOf(dir / "strips.tif");
+  EXPECT_NE(e.find("strips.tif: cannot read rows"), std::string::npos) << e;
+  EXPECT_NE(e.find("block row"), std::string::npos) << e;
 }
 
 }  // namespace marssim::terrain

@@ -58,6 +58,10 @@ struct World {
   std::vector<Fault> faults;                    // found while building truth trajectories
   double latitude_rad = 0.0;                    // of the scene origin, from the map CRS
   bool latitude_known = false;
+  /// Wall time of each start-up phase, in order: "load" (the terrain: read,
+  /// cropped, detailed), "build" (meshes and the raycaster) and "physics" (the
+  /// vehicles' truth). summary.json reports them first in wall_time_by_phase_s.
+  std::vector<std::pair<std::string, double>> startup_phases_s;
 };
 
 /// The terrain a scene asks for: a DEM (optionally cropped, resampled and

@@ -9,9 +9,11 @@ namespace marssim::terrain {
 /// What a DEM header may claim before anything is read: a few bytes of header
 /// can claim a size no memory holds.
 struct DemLimits {
-  /// Loading holds about kLoadBytesPerPost per post at its peak; the default
-  /// allows what this machine's physical memory holds at that rate.
-  static constexpr int kLoadBytesPerPost = 12;  // the float64 read buffer and the float32 grid
+  /// A run holds about this much per post: the float32 height grid (4 bytes,
+  /// which Bullet shares) and the raycaster's float3 vertices (12). Loading
+  /// itself holds only the grid and a strip of rows.
+  static constexpr int kRunBytesPerPost = 16;
+  /// The default allows what this machine's physical memory holds at that rate.
   std::int64_t max_posts = DefaultMaxPosts();
   static std::int64_t DefaultMaxPosts();
 };

@@ -34,6 +34,8 @@ struct ElevationStats {
 class HeightGrid {
  public:
   HeightGrid(int width, int height, GridGeoref georef, double datum_m);
+  /// Takes `heights` (row-major, relative to the datum) as the grid's one buffer, without a copy.
+  HeightGrid(int width, int height, GridGeoref georef, double datum_m, std::vector<float>&& heights);
 
   int width() const { return width_; }
   int height() const { return height_; }

@@ -28,6 +28,9 @@ void InitGdal() {
     GDALAllRegister();
     // GDAL's own messages go to our exceptions, not to stderr.
     CPLSetErrorHandler(CPLQuietErrorHandler);
+    // DEMs are read and written in strips, so GDAL's block cache only holds
+    // memory: 256 MB instead of its default 5 % of RAM. GDAL_CACHEMAX still wins.
+    if (!CPLGetConfigOption("GDAL_CACHEMAX", nullptr)) GDALSetCacheMax64(GIntBig{256} << 20);
   });
 }
 

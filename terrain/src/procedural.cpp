@@ -29,24 +29,38 @@ double LatticeGradient(std::int64_t x, std::int64_t y, std::uint64_t seed) {
 }
 
 /// 2-D gradient noise (Perlin 1985), zero at lattice points, roughly unit
-/// amplitude, evaluated along a row of posts. The four corner gradients of the
-/// lattice cell are kept while consecutive posts stay in that cell (most do: a
-/// wavelength spans many posts), so each corner's hash, cos and sin is computed
-/// once per cell, not twice per post. The arithmetic per post is unchanged.
-class GradientNoise {
+/// amplitude, along one row of posts (fixed y, x from 0 to max_x). The
+/// gradients (cos, sin of the hashed angle) of the two lattice rows the posts
+/// fall between are computed once per lattice point, not four times per post;
+/// the arithmetic per post is unchanged, so the noise is too.
+class GradientNoiseRow {
  public:
-  explicit GradientNoise(std::uint64_t seed) : seed_(seed) {}
+  GradientNoiseRow(double y, double max_x, std::uint64_t seed) : y_(y) {
+    fy_ = std::floor(y);
+    iy_ = static_cast<std::int64_t>(fy_);
+    const auto n = static_cast<std::size_t>(std::floor(max_x)) + 2;
+    for (int row = 0; row < 2; ++row) {
+      cos_[row].resize(n);
+      sin_[row].resize(n);
+      for (std::size_t cx = 0; cx < n; ++cx) {
+        const double a = LatticeGradient(static_cast<std::int64_t>(cx), iy_ + row, seed);
+        cos_[row][cx] = std::cos(a);
+        sin_[row][cx] = std::sin(a);
+      }
+    }
+  }
 
-  double operator()(double x, double y) {
-    const double fx = std::floor(x), fy = std::floor(y);
-    const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
-    if (!cached_ || ix != ix_ || iy != iy_) Fetch(ix, iy);
-    const double u = x - fx, v = y - fy;
-    auto dot = [&](int corner, std::int64_t cx, std::int64_t cy) {
-      return cos_[corner] * (x - cx) + sin_[corner] * (y - cy);
+  /// The noise at (x, y), 0 <= x <= max_x.
+  double operator()(double x) const {
+    const double fx = std::floor(x);
+    const auto ix = static_cast<std::int64_t>(fx);
+    const auto c = static_cast<std::size_t>(ix);
+    const double u = x - fx, v = y_ - fy_;
+    auto dot = [&](int row, std::size_t k, std::int64_t cx, std::int64_t cy) {
+      return cos_[row][k] * (x - cx) + sin_[row][k] * (y_ - cy);
     };
-    const double d00 = dot(0, ix, iy), d10 = dot(1, ix + 1, iy);
-    const double d01 = dot(2, ix, iy + 1), d11 = dot(3, ix + 1, iy + 1);
+    const double d00 = dot(0, c, ix, iy_), d10 = dot(0, c + 1, ix + 1, iy_);
+    const double d01 = dot(1, c, ix, iy_ + 1), d11 = dot(1, c + 1, ix + 1, iy_ + 1);
     const double su = SmoothStep(u), sv = SmoothStep(v);
     const double n0 = d00 + su * (d10 - d00);
     const double n1 = d01 + su * (d11 - d01);
@@ -54,22 +68,9 @@ class GradientNoise {
   }
 
  private:
-  void Fetch(std::int64_t ix, std::int64_t iy) {
-    const std::int64_t corners[4][2] = {{ix, iy}, {ix + 1, iy}, {ix, iy + 1}, {ix + 1, iy + 1}};
-    for (int c = 0; c < 4; ++c) {
-      const double a = LatticeGradient(corners[c][0], corners[c][1], seed_);
-      cos_[c] = std::cos(a);
-      sin_[c] = std::sin(a);
-    }
-    ix_ = ix;
-    iy_ = iy;
-    cached_ = true;
-  }
-
-  std::uint64_t seed_;
-  bool cached_ = false;
-  std::int64_t ix_ = 0, iy_ = 0;
-  double cos_[4] = {}, sin_[4] = {};
+  double y_, fy_;
+  std::int64_t iy_;
+  std::vector<double> cos_[2], sin_[2];
 };
 
 /// Fractal roughness: octaves of wavelength λ_k and amplitude λ_k^H (Hurst
@@ -86,16 +87,17 @@ class Roughness {
   bool empty() const { return wavelengths_.empty(); }
 
   void Row(std::size_t j, double* out) const {
-    std::vector<GradientNoise> octaves;
-    for (std::size_t k = 0; k < wavelengths_.size(); ++k) octaves.emplace_back(d_.seed * 131 + k);
+    // Position relative to the grid so the pattern does not depend on map offsets' precision.
     const double y = static_cast<double>(j) * grid_.georef().spacing_y_m;
+    const double max_x = (grid_.width() - 1) * grid_.georef().spacing_x_m;
+    std::vector<GradientNoiseRow> octaves;
+    for (std::size_t k = 0; k < wavelengths_.size(); ++k) {
+      octaves.emplace_back(y / wavelengths_[k], max_x / wavelengths_[k], d_.seed * 131 + k);
+    }
     for (int i = 0; i < grid_.width(); ++i) {
-      // Position relative to the grid so the pattern does not depend on map offsets' precision.
       const double x = i * grid_.georef().spacing_x_m;
       double z = 0.0;
-      for (std::size_t k = 0; k < wavelengths_.size(); ++k) {
-        z += amplitudes_[k] * octaves[k](x / wavelengths_[k], y / wavelengths_[k]);
-      }
+      for (std::size_t k = 0; k < wavelengths_.size(); ++k) z += amplitudes_[k] * octaves[k](x / wavelengths_[k]);
       out[i] = z;
     }
   }

@@ -1,4 +1,5 @@
 #include <nlohmann/json.hpp>
+#include <sys/resource.h>
 
 #include <chrono>
 #include <cmath>
@@ -39,6 +40,19 @@ Eigen::Isometry3d RandomLaserPose(const terrain::HeightGrid& grid, const core::M
     X.translation() = frame.ToNav(Eigen::Vector3d(e, n, *z + rng.Uniform(1.5, 3.0)));
     return X;
   }
+}
+
+/// The angle between ray k and the terrain's plane where it meets the terrain at
+/// range t [deg]; 90 where the grid has no surface (a hole, or off the grid).
+double GrazingDeg(const terrain::HeightGrid& grid, const core::MapFrame& frame, const terrain::RayBatch& rays,
+                  std::size_t k, double t) {
+  const Eigen::Vector3d d_N(rays.dx[k], rays.dy[k], rays.dz[k]);
+  const Eigen::Vector3d p_M = frame.ToMap(Eigen::Vector3d(rays.ox[k], rays.oy[k], rays.oz[k]) + t * d_N);
+  const auto s = grid.SurfaceAt(p_M.x(), p_M.y());
+  if (!s) return 90.0;
+  const Eigen::Vector3d n_M = Eigen::Vector3d(-s->slope_east, -s->slope_north, 1.0).normalized();
+  const Eigen::Vector3d d_M = core::MapFrame::R_NM().transpose() * d_N.normalized();
+  return core::RadToDeg(std::asin(std::min(1.0, std::abs(d_M.dot(n_M)))));
 }
 
 }  // namespace
@@ -111,15 +125,21 @@ void BenchRaycast(const BenchRaycastOptions& o) {
                                  Eigen::Vector3d(rays.dx[k], rays.dy[k], rays.dz[k]), rays.t_max[k]);
   }
   const double bullet_s = Since(t);
-  double max_diff = 0.0;
-  std::size_t both_hit = 0, mismatched = 0;
+  // Rays within 2° of grazing the surface where they hit can clip a crest in
+  // one engine and not in the other, or hit it metres apart: counted apart.
+  double max_diff = 0.0, max_diff_grazing = 0.0;
+  std::size_t both_hit = 0, mismatched = 0, grazing = 0, mismatched_grazing = 0;
   for (std::size_t k = 0; k < rays.size(); ++k) {
     const bool he = std::isfinite(rays.t_hit[k]), hb = std::isfinite(bullet_t[k]);
+    if (!he && !hb) continue;
+    const bool grazes = GrazingDeg(grid, frame, rays, k, he ? rays.t_hit[k] : bullet_t[k]) < 2.0;
     if (he != hb) {
-      ++mismatched;
-    } else if (he) {
+      ++(grazes ? mismatched_grazing : mismatched);
+    } else {
       ++both_hit;
-      max_diff = std::max(max_diff, std::abs(rays.t_hit[k] - bullet_t[k]));
+      grazing += grazes;
+      double& worst = grazes ? max_diff_grazing : max_diff;
+      worst = std::max(worst, std::abs(rays.t_hit[k] - bullet_t[k]));
     }
   }
 
@@ -153,6 +173,8 @@ void BenchRaycast(const BenchRaycastOptions& o) {
   j["rays"] = rays.size();
   j["rays_hit"] = both_hit;
   j["hit_mismatches"] = mismatched;
+  j["grazing_rays_hit"] = grazing;
+  j["grazing_hit_mismatches"] = mismatched_grazing;
   j["terrain_s"] = terrain_s;
   j["embree_build_s"] = embree_build_s;
   j["bullet_build_s"] = bullet_build_s;
@@ -160,8 +182,12 @@ void BenchRaycast(const BenchRaycastOptions& o) {
   j["bullet_mrays_per_s"] = static_cast<double>(rays.size()) / bullet_s * 1e-6;
   j["ratio"] = bullet_s / embree_s;
   j["max_abs_diff_m"] = max_diff;
+  j["max_abs_diff_grazing_m"] = max_diff_grazing;
   j["laser_sim_threads"] = core::WorkerCount();
   j["laser_sim_mrays_per_s"] = sim_rays / sim_s * 1e-6;
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  j["peak_rss_gb"] = static_cast<double>(usage.ru_maxrss) * 1024.0 / 1e9;  // ru_maxrss is in kB on Linux
   std::cout << j.dump() << std::endl;
 }
 

@@ -226,9 +226,9 @@ void RunPhysics(World& w, const std::function<void(double)>& progress) {
 
 }  // namespace
 
-terrain::HeightGrid BuildTerrain(const TerrainConfig& c) {
+terrain::HeightGrid BuildTerrain(const TerrainConfig& c, const std::function<void(double)>& progress) {
   if (c.dem_path.empty()) return terrain::GenerateTerrain(c.generate);
-  terrain::HeightGrid grid = terrain::LoadDem(c.dem_path, c.band);
+  terrain::HeightGrid grid = terrain::LoadDem(c.dem_path, c.band, terrain::DemLimits{}, progress);
   if (c.crop) {
     try {
       grid = terrain::Resample(grid, c.crop_m[0], c.crop_m[1], c.crop_m[2], c.crop_m[3], c.crop_resolution_m);
@@ -245,7 +245,7 @@ core::MapFrame FrameForGrid(const terrain::HeightGrid& grid) {
   return core::MapFrame(Eigen::Vector3d(grid.east_m(ci), grid.north_m(cj), grid.datum_m()));
 }
 
-World BuildWorld(const SceneConfig& config, const std::function<void(double)>& progress) {
+World BuildWorld(const SceneConfig& config, const StartupProgress& progress) {
   World w;
   auto lap = [&w, last = std::chrono::steady_clock::now()](const char* phase) mutable {
     const auto now = std::chrono::steady_clock::now();
@@ -254,7 +254,9 @@ World BuildWorld(const SceneConfig& config, const std::function<void(double)>& p
   };
   w.config = config;
   w.planet = &core::PlanetByName(config.planet);
-  w.grid = std::make_unique<terrain::HeightGrid>(BuildTerrain(config.terrain));
+  std::function<void(double)> load_progress;
+  if (progress) load_progress = [&](double f) { progress("load", f, 1.0); };
+  w.grid = std::make_unique<terrain::HeightGrid>(BuildTerrain(config.terrain, load_progress));
   lap("load");
   w.frame = FrameForGrid(*w.grid);
   if (const auto lat = LatitudeOf(w.grid->georef().crs_wkt, w.frame.origin_M())) {
@@ -282,7 +284,9 @@ World BuildWorld(const SceneConfig& config, const std::function<void(double)>& p
     if (v.barometer) vi.barometer = MakeBarometer(*v.barometer, config.planet);
     w.vehicles.push_back(std::move(vi));
   }
-  RunPhysics(w, progress);
+  std::function<void(double)> physics_progress;
+  if (progress) physics_progress = [&](double sim_s) { progress("physics", sim_s, config.duration_s); };
+  RunPhysics(w, physics_progress);
   lap("physics");
   return w;
 }

@@ -105,8 +105,10 @@ struct PostRules {
 
 /// Calls row(r, samples) for every file row r in order, reading strips of whole
 /// blocks (about 32 MB) as float64: memory stays bounded whatever the DEM's size.
+/// `progress` (optional) hears from + span · (rows read / h) after each strip.
 template <typename RowFn>
-void ForEachStrip(const std::string& path, GDALRasterBand& band, int w, int h, RowFn row) {
+void ForEachStrip(const std::string& path, GDALRasterBand& band, int w, int h, RowFn row,
+                  const std::function<void(double)>& progress, double from, double span) {
   int block_x = 0, block_y = 0;
   band.GetBlockSize(&block_x, &block_y);
   const int rows_per_32mb = std::max(1, (1 << 22) / w);
@@ -121,6 +123,7 @@ void ForEachStrip(const std::string& path, GDALRasterBand& band, int w, int h, R
                        " x " + std::to_string(block_y) + " blocks): " + LastGdalError());
     }
     for (int r = 0; r < n; ++r) row(r0 + r, buffer.data() + static_cast<std::size_t>(r) * w);
+    if (progress) progress(from + span * static_cast<double>(r0 + n) / h);
   }
 }
 
@@ -217,7 +220,8 @@ std::int64_t DemLimits::DefaultMaxPosts() {
   return static_cast<std::int64_t>(pages) * page_size / kRunBytesPerPost;
 }
 
-HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& limits) {
+HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& limits,
+                   const std::function<void(double)>& progress) {
   const DatasetPtr ds = OpenDem(path);
   const DemHeader header = HeaderOf(*ds);
   ValidateHeader(path, *ds, header, band_index, limits);
@@ -238,7 +242,7 @@ HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& lim
                               rules.scale == 1.0 && rules.offset == 0.0;
   const auto width = static_cast<std::size_t>(w);
   auto grid_row = [&](int file_row) { return static_cast<std::size_t>(north_up ? h - 1 - file_row : file_row); };
-  std::vector<float> heights(width * h);
+  HeightBuffer heights(width * h);  // every post is written below
   double sum = 0.0;
   std::size_t valid = 0;
   ForEachStrip(path, *band, w, h, [&](int r, const double* posts) {
@@ -251,7 +255,7 @@ HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& lim
       }
       row[i] = static_cast<float>(v);
     }
-  });
+  }, progress, 0.0, exact_in_float ? 1.0 : 0.5);
   if (valid == 0) {
     throw InputError(path + ": DEM has no valid post (all " + std::to_string(heights.size()) +
                      " posts are no-data)");
@@ -263,7 +267,7 @@ HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& lim
     ForEachStrip(path, *band, w, h, [&](int r, const double* posts) {
       float* row = heights.data() + grid_row(r) * width;
       for (std::size_t i = 0; i < width; ++i) row[i] = static_cast<float>(rules.Elevation(posts[i]) - datum);
-    });
+    }, progress, 0.5, 0.5);
   }
 
   GridGeoref georef;

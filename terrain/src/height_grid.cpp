@@ -13,7 +13,7 @@ HeightGrid::HeightGrid(int width, int height, GridGeoref georef, double datum_m)
   heights_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0.0f);
 }
 
-HeightGrid::HeightGrid(int width, int height, GridGeoref georef, double datum_m, std::vector<float>&& heights)
+HeightGrid::HeightGrid(int width, int height, GridGeoref georef, double datum_m, HeightBuffer&& heights)
     : width_(width), height_(height), georef_(std::move(georef)), datum_m_(datum_m), heights_(std::move(heights)) {
   assert(width >= 2 && height >= 2);
   assert(heights_.size() == static_cast<std::size_t>(width) * static_cast<std::size_t>(height));

@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <string>
 
 #include "marssim/app/commands.hpp"
 #include "marssim/app/outputs.hpp"
@@ -19,9 +20,13 @@ void RunCommand(const RunCommandOptions& o) {
   if (o.seed) config.seed = *o.seed;
   const ProgressLine progress(o.progress);
   const auto start = std::chrono::steady_clock::now();
-  auto world_owner = std::make_unique<World>(BuildWorld(config, [&](double sim_s) {
-    progress.Update("physics", sim_s, config.duration_s,
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  auto world_owner = std::make_unique<World>(BuildWorld(config, [&](const char* phase, double done, double total) {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (std::string(phase) == "physics") {
+      progress.Update(phase, done, total, wall);
+    } else {
+      progress.Update(phase, 100.0 * done / total, 100.0, wall, "%");
+    }
   }));
   const World& world = *world_owner;
   progress.Done();

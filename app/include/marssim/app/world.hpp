@@ -66,14 +66,18 @@ struct World {
 
 /// The terrain a scene asks for: a DEM (optionally cropped, resampled and
 /// detailed) or a generated one.
-terrain::HeightGrid BuildTerrain(const TerrainConfig& config);
+/// `progress` (optional) hears the fraction of a DEM's posts read.
+terrain::HeightGrid BuildTerrain(const TerrainConfig& config, const std::function<void(double fraction)>& progress = nullptr);
 
 /// The scene origin used for the N frame: the grid's centre post at its datum.
 core::MapFrame FrameForGrid(const terrain::HeightGrid& grid);
 
 /// Builds the world; input problems (a waypoint or mesh outside the DEM, a bad
 /// mesh file) are InputErrors naming the vehicle or mesh.
-/// `progress` (optional) hears the simulated time while vehicle physics runs.
-World BuildWorld(const SceneConfig& config, const std::function<void(double sim_s)>& progress = nullptr);
+/// `progress` (optional) hears each start-up phase: ("load", fraction of the
+/// DEM read, 1) while the terrain loads, ("physics", simulated s, duration s)
+/// while vehicle physics runs.
+using StartupProgress = std::function<void(const char* phase, double done, double total)>;
+World BuildWorld(const SceneConfig& config, const StartupProgress& progress = nullptr);
 
 }  // namespace marssim::app

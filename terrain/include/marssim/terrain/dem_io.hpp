@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "marssim/terrain/height_grid.hpp"
@@ -27,7 +28,9 @@ struct DemLimits {
 /// A file that is missing, unreadable, not georeferenced, rotated, or has no
 /// valid post is refused with an InputError naming the file.
 /// `path` may be any GDAL path, /vsimem/ and /vsizip/ included.
-HeightGrid LoadDem(const std::string& path, int band = 1, const DemLimits& limits = DemLimits{});
+/// `progress` (optional) hears the fraction of the posts read so far.
+HeightGrid LoadDem(const std::string& path, int band = 1, const DemLimits& limits = DemLimits{},
+                   const std::function<void(double fraction)>& progress = nullptr);
 
 /// What a DEM file's header says, read without its posts (`terrain info`).
 struct DemHeader {

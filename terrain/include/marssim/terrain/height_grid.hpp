@@ -3,10 +3,37 @@
 
 #include <cstddef>
 #include <optional>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace marssim::terrain {
+
+/// An allocator whose elements start uninitialised: a DEM's buffer of hundreds
+/// of millions of posts is written in full by its loader, so zero-filling it
+/// first would only double the memory traffic.
+template <typename T>
+struct UninitialisedAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = UninitialisedAllocator<U>;
+  };
+  UninitialisedAllocator() = default;
+  template <typename U>
+  UninitialisedAllocator(const UninitialisedAllocator<U>&) noexcept {}
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;  // default-initialise: no write
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
+/// A grid's one buffer of posts (floats relative to its datum; NaN for holes).
+using HeightBuffer = std::vector<float, UninitialisedAllocator<float>>;
 
 /// Georeferencing of a north-up DEM, by post centres (a post's value sits at its
 /// pixel centre). Row j = 0 is the southernmost row, column i = 0 the westernmost.
@@ -35,7 +62,7 @@ class HeightGrid {
  public:
   HeightGrid(int width, int height, GridGeoref georef, double datum_m);
   /// Takes `heights` (row-major, relative to the datum) as the grid's one buffer, without a copy.
-  HeightGrid(int width, int height, GridGeoref georef, double datum_m, std::vector<float>&& heights);
+  HeightGrid(int width, int height, GridGeoref georef, double datum_m, HeightBuffer&& heights);
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -45,8 +72,8 @@ class HeightGrid {
   float& at(int i, int j) { return heights_[Index(i, j)]; }
   float at(int i, int j) const { return heights_[Index(i, j)]; }
   bool valid(int i, int j) const { return at(i, j) == at(i, j); }  // not NaN
-  const std::vector<float>& heights() const { return heights_; }
-  std::vector<float>& heights() { return heights_; }
+  const HeightBuffer& heights() const { return heights_; }
+  HeightBuffer& heights() { return heights_; }
 
   double elevation_m(int i, int j) const { return datum_m_ + at(i, j); }
   double east_m(int i) const { return georef_.west_m + i * georef_.spacing_x_m; }
@@ -75,7 +102,7 @@ class HeightGrid {
   int height_;
   GridGeoref georef_;
   double datum_m_;
-  std::vector<float> heights_;
+  HeightBuffer heights_;
 };
 
 }  // namespace marssim::terrain

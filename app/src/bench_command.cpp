@@ -15,7 +15,7 @@
 #include "marssim/terrain/dem_io.hpp"
 #include "marssim/terrain/procedural.hpp"
 #include "marssim/terrain/ray_scene.hpp"
-#include "marssim/vehicles/mission.hpp"
+#include "marssim/vehicles/fleet.hpp"
 #include "marssim/vehicles/physics_world.hpp"
 
 namespace marssim::app {
@@ -241,8 +241,8 @@ void BenchPhysics(const BenchPhysicsOptions& o) {
   j["wall_s"] = wall;
   j["real_time_factor"] = o.seconds / wall;
   j["faults"] = faults;
-  j["ugv0_cross_track_rms_m"] = runs[0].cross_track_rms_m;
-  j["uav4_cross_track_rms_m"] = runs[4].cross_track_rms_m;
+  j["ugv0_cross_track_rms_m"] = runs[0].figures.cross_track_rms_m;
+  j["uav4_cross_track_rms_m"] = runs[4].figures.cross_track_rms_m;
   std::cout << j.dump() << std::endl;
 }
 

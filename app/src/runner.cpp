@@ -157,8 +157,8 @@ void Simulation::State::SimulateChunk(std::size_t begin, std::size_t end) {
   core::ParallelFor(results.size(), [&](std::size_t i) {
     std::vector<Eigen::Vector3d> p;
     p.reserve(results[i].points_N.size());
-    for (const auto& q : results[i].points_N) p.push_back(core::MapFrame::NavToLocalEnu(q));
-    updates[i] = maps.back().ComputeUpdate(core::MapFrame::NavToLocalEnu(results[i].origin_N), p, false);
+    for (const auto& q : results[i].points_N) p.push_back(core::MapFrame::NavToWorld(q));
+    updates[i] = maps.back().ComputeUpdate(core::MapFrame::NavToWorld(results[i].origin_N), p, false);
   });
   core::ParallelFor(2, [&](std::size_t which) {
     for (std::size_t i = 0; i < results.size(); ++i) {
@@ -248,10 +248,10 @@ void Simulation::State::Write() {
     j["map_tiles"] = maps[v].tiles().size();
     j["evaluation_sample_points"] = s.sample.points().size();
     if (vi.physics) {
-      j["mission_complete"] = vi.physics->mission_complete;
-      j["cross_track_rms_m"] = vi.physics->cross_track_rms_m;
-      j["cross_track_max_m"] = vi.physics->cross_track_max_m;
-      j["energy_j"] = vi.physics->energy_j;
+      j["mission_complete"] = vi.physics->figures.mission_complete;
+      j["cross_track_rms_m"] = vi.physics->figures.cross_track_rms_m;
+      j["cross_track_max_m"] = vi.physics->figures.cross_track_max_m;
+      j["energy_j"] = vi.physics->figures.energy_j;
       WriteStates((out / "states" / (vi.name + ".csv")).string(), *vi.physics);
     }
     vehicles.push_back(j);

@@ -17,11 +17,11 @@ constexpr core::Time kBeamPersistence = core::kNanosecondsPerSecond / 10;  // a 
 Eigen::Isometry3d ToW(const Eigen::Isometry3d& X_NF) {
   Eigen::Isometry3d X_WF = Eigen::Isometry3d::Identity();
   X_WF.linear() = core::MapFrame::R_NM().transpose() * X_NF.linear();
-  X_WF.translation() = core::MapFrame::NavToLocalEnu(X_NF.translation());
+  X_WF.translation() = core::MapFrame::NavToWorld(X_NF.translation());
   return X_WF;
 }
 
-Eigen::Vector3f PointW(const Eigen::Vector3d& p_N) { return core::MapFrame::NavToLocalEnu(p_N).cast<float>(); }
+Eigen::Vector3f PointW(const Eigen::Vector3d& p_N) { return core::MapFrame::NavToWorld(p_N).cast<float>(); }
 
 std::vector<std::string> Kinds(const World& w) {
   std::vector<std::string> kinds;

@@ -269,7 +269,7 @@ TEST_P(BadInputCatalogue, ExitsTwoWithOneLineAndWritesNothing) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, BadInputCatalogue, ::testing::ValuesIn(Catalogue()),
-                         [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
+                         [](const ::testing::TestParamInfo<BadInput>& test_param) { return test_param.param.name; });
 
 TEST(BadInputCatalogue, HasAtLeastSixtyCasesWithUniqueNames) {
   const auto cases = Catalogue();

@@ -38,7 +38,7 @@ TEST_P(BaroInversion, RecoversAltitudeWithinTheDocumentedNoise) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Planets, BaroInversion, ::testing::Values(&core::Mars(), &core::Earth()),
-                         [](const auto& info) { return std::string(info.param->name); });
+                         [](const auto& test_param) { return std::string(test_param.param->name); });
 
 TEST(Barometer, ClampsToFullScaleAndQuantises) {
   BarometerConfig c = BarometerPreset("mars");

@@ -116,7 +116,7 @@ TEST_P(ImuStatic, ReadsThePlanetsRotationAndGravityWithinTheNoise) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Planets, ImuStatic, ::testing::Values(&core::Mars(), &core::Earth()),
-                         [](const auto& info) { return std::string(info.param->name); });
+                         [](const auto& test_param) { return std::string(test_param.param->name); });
 
 TEST(Imu, ErrorsOffIsTheIdealSensor) {
   ImuConfig c;

@@ -62,7 +62,7 @@ ContactForce GroundContact::Update(std::optional<double> d, const Eigen::Vector3
   // Spring-damper along the suspension axis (it pushes the body up the mount axis).
   out.normal_n = std::max(0.0, params_.stiffness_npm * compression + params_.damping_nspm * rate);
   out.touching = true;
-  out.point_T = mount + *d * down;
+  out.point_W = mount + *d * down;
   const Eigen::Vector3d f = (forward - forward.dot(n) * n).normalized();
   // Slip: the patch's velocity over the ground minus the wheel's surface speed.
   Eigen::Vector3d slip = v_mount - v_mount.dot(n) * n - belt * f;
@@ -82,7 +82,7 @@ ContactForce GroundContact::Update(std::optional<double> d, const Eigen::Vector3
     out.sliding = true;
   }
   out.traction_n = friction.dot(f);
-  out.force_T = -out.normal_n * down + friction;
+  out.force_W = -out.normal_n * down + friction;
   return out;
 }
 

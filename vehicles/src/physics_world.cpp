@@ -79,8 +79,8 @@ void PhysicsWorld::RemoveBody(btRigidBody* body) {
 void PhysicsWorld::Step(double dt) { world_->stepSimulation(static_cast<btScalar>(dt), 0); }
 
 double PhysicsWorld::RayTest(const Eigen::Vector3d& o_N, const Eigen::Vector3d& d_N, double t_max) const {
-  const Eigen::Vector3d o = core::MapFrame::NavToLocalEnu(o_N);
-  const Eigen::Vector3d e = core::MapFrame::NavToLocalEnu(o_N + t_max * d_N);
+  const Eigen::Vector3d o = core::MapFrame::NavToWorld(o_N);
+  const Eigen::Vector3d e = core::MapFrame::NavToWorld(o_N + t_max * d_N);
   const btVector3 from(static_cast<btScalar>(o.x()), static_cast<btScalar>(o.y()), static_cast<btScalar>(o.z()));
   const btVector3 to(static_cast<btScalar>(e.x()), static_cast<btScalar>(e.y()), static_cast<btScalar>(e.z()));
   btCollisionWorld::ClosestRayResultCallback callback(from, to);

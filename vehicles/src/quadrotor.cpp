@@ -62,32 +62,32 @@ QuadrotorParams QuadrotorPreset(const std::string& name) {
   throw core::InputError("unknown quadrotor preset '" + name + "': expected pelican or mars_quad");
 }
 
-Quadrotor::Quadrotor(PhysicsWorld& world, const QuadrotorParams& p, double rho, const Eigen::Isometry3d& X_TB0)
+Quadrotor::Quadrotor(PhysicsWorld& world, const QuadrotorParams& p, double rho, const Eigen::Isometry3d& X_WB0)
     : params_(p),
-      rho_(rho),
-      body_(world, p.mass_kg, p.inertia_kgm2, p.body_size_m, X_TB0) {
+      rotors_{p, rho},
+      body_(world, p.mass_kg, p.inertia_kgm2, p.body_size_m, X_WB0) {
   // Soft landing feet: a quarter of the mass each, critically damped-ish.
   const ContactParams feet{5000.0, 60.0, 0.7, 2000.0, 40.0};
   feet_.fill(GroundContact(feet));
 }
 
-double Quadrotor::Thrust(double omega) const {
-  const double tip = omega * params_.rotor_radius_m;
-  return params_.thrust_coefficient * rho_ * core::kPi * params_.rotor_radius_m * params_.rotor_radius_m * tip * tip;
+double RotorModel::Thrust(double omega) const {
+  const double tip = omega * params.rotor_radius_m;
+  return params.thrust_coefficient * rho_kgpm3 * core::kPi * params.rotor_radius_m * params.rotor_radius_m * tip * tip;
 }
 
-double Quadrotor::SpeedForThrust(double thrust) const {
+double RotorModel::SpeedForThrust(double thrust) const {
   const double k = Thrust(1.0);
   return std::sqrt(std::max(0.0, thrust) / k);
 }
 
-double Quadrotor::torque_per_thrust_m() const {
-  return params_.torque_coefficient * params_.rotor_radius_m / params_.thrust_coefficient;
+double RotorModel::torque_per_thrust_m() const {
+  return params.torque_coefficient * params.rotor_radius_m / params.thrust_coefficient;
 }
 
 std::array<double, 4> Quadrotor::thrusts_n() const {
   std::array<double, 4> t{};
-  for (int i = 0; i < 4; ++i) t[i] = Thrust(speed_[i]);
+  for (int i = 0; i < 4; ++i) t[i] = rotors_.Thrust(speed_[i]);
   return t;
 }
 
@@ -101,7 +101,7 @@ void Quadrotor::SpinUp(const std::array<double, 4>& radps) {
 }
 
 bool Quadrotor::ApplyForces(const TerrainSurface& ground, double dt) {
-  const Eigen::Isometry3d X = body_.X_TF();
+  const Eigen::Isometry3d X = body_.X_WF();
   const Eigen::Matrix3d& R = X.linear();
   // Exact first-order motor response over the step.
   const double a = std::exp(-dt / params_.motor_time_constant_s);
@@ -110,16 +110,16 @@ bool Quadrotor::ApplyForces(const TerrainSurface& ground, double dt) {
   const auto rotors = RotorPositionsF(params_.arm_m);
   for (int i = 0; i < 4; ++i) {
     speed_[i] = command_[i] + (speed_[i] - command_[i]) * a;
-    const double t = Thrust(speed_[i]);
+    const double t = rotors_.Thrust(speed_[i]);
     thrust += t;
     torque_F += rotors[i].cross(Eigen::Vector3d(0, 0, t));
-    torque_F.z() -= kRotorSpin[i] * torque_per_thrust_m() * t;  // reaction to the rotor's drag torque
-    energy_j_ += torque_per_thrust_m() * t * speed_[i] * dt;     // shaft power Q·Ω
+    torque_F.z() -= kRotorSpin[i] * rotors_.torque_per_thrust_m() * t;  // reaction to the rotor's drag torque
+    energy_j_ += rotors_.torque_per_thrust_m() * t * speed_[i] * dt;     // shaft power Q·Ω
   }
   body_.ApplyCentralForce(R * Eigen::Vector3d(0, 0, thrust));
   body_.ApplyTorque(R * torque_F);
-  const Eigen::Vector3d v = body_.v_T();
-  body_.ApplyCentralForce(-0.5 * rho_ * params_.drag_area_m2 * v.norm() * v);
+  const Eigen::Vector3d v = body_.v_W();
+  body_.ApplyCentralForce(-0.5 * rotors_.rho_kgpm3 * params_.drag_area_m2 * v.norm() * v);
   // Landing feet under the rotors (only near the ground: a flying vehicle skips the rays).
   const auto below = ground.Height(X.translation().x(), X.translation().y());
   if (!below) return false;
@@ -129,7 +129,7 @@ bool Quadrotor::ApplyForces(const TerrainSurface& ground, double dt) {
     if (!ground.Height(foot.x(), foot.y())) return false;
     const ContactForce c = feet_[i].Update(ground, foot, -R.col(2), 0.02, body_.PointVelocity(foot, X), R.col(0), 0.0,
                                            1e9, dt);
-    if (c.touching) body_.ApplyForce(c.force_T, c.point_T, X);
+    if (c.touching) body_.ApplyForce(c.force_W, c.point_W, X);
   }
   return true;
 }

@@ -17,10 +17,10 @@ Eigen::Vector3d Eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v
 Eigen::Matrix3d FluToFrd() { return Eigen::Vector3d(1, -1, -1).asDiagonal(); }
 
 RigidBody::RigidBody(PhysicsWorld& world, double mass, const Eigen::Vector3d& inertia, const Eigen::Vector3d& box,
-                     const Eigen::Isometry3d& X_TB) : world_(world) {
+                     const Eigen::Isometry3d& X_WB) : world_(world) {
   shape_ = std::make_unique<btBoxShape>(Bt(0.5 * box));
-  Eigen::Isometry3d X = X_TB;
-  X.linear() = X_TB.linear() * FluToFrd();  // R_TF = R_TB·R_BF, and R_BF = diag(1, −1, −1) is its own inverse
+  Eigen::Isometry3d X = X_WB;
+  X.linear() = X_WB.linear() * FluToFrd();  // R_WF = R_WB·R_BF, and R_BF = diag(1, −1, −1) is its own inverse
   const Eigen::Quaterniond q(X.linear());
   btTransform start(btQuaternion(static_cast<btScalar>(q.x()), static_cast<btScalar>(q.y()),
                                  static_cast<btScalar>(q.z()), static_cast<btScalar>(q.w())),
@@ -35,7 +35,7 @@ RigidBody::RigidBody(PhysicsWorld& world, double mass, const Eigen::Vector3d& in
 
 RigidBody::~RigidBody() { world_.RemoveBody(body_.get()); }
 
-Eigen::Isometry3d RigidBody::X_TF() const {
+Eigen::Isometry3d RigidBody::X_WF() const {
   const btTransform& t = body_->getWorldTransform();
   const btQuaternion q = t.getRotation();
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -44,22 +44,22 @@ Eigen::Isometry3d RigidBody::X_TF() const {
   return X;
 }
 
-Eigen::Isometry3d RigidBody::X_TB() const {
-  Eigen::Isometry3d X = X_TF();
+Eigen::Isometry3d RigidBody::X_WB() const {
+  Eigen::Isometry3d X = X_WF();
   X.linear() = X.linear() * FluToFrd();
   return X;
 }
 
-Eigen::Vector3d RigidBody::v_T() const { return Eig(body_->getLinearVelocity()); }
-Eigen::Vector3d RigidBody::w_T() const { return Eig(body_->getAngularVelocity()); }
+Eigen::Vector3d RigidBody::v_W() const { return Eig(body_->getLinearVelocity()); }
+Eigen::Vector3d RigidBody::w_W() const { return Eig(body_->getAngularVelocity()); }
 
-Eigen::Vector3d RigidBody::PointVelocity(const Eigen::Vector3d& p) const { return PointVelocity(p, X_TF()); }
+Eigen::Vector3d RigidBody::PointVelocity(const Eigen::Vector3d& p) const { return PointVelocity(p, X_WF()); }
 
 Eigen::Vector3d RigidBody::PointVelocity(const Eigen::Vector3d& p, const Eigen::Isometry3d& X) const {
-  return v_T() + w_T().cross(p - X.translation());
+  return v_W() + w_W().cross(p - X.translation());
 }
 
-void RigidBody::ApplyForce(const Eigen::Vector3d& f, const Eigen::Vector3d& at) { ApplyForce(f, at, X_TF()); }
+void RigidBody::ApplyForce(const Eigen::Vector3d& f, const Eigen::Vector3d& at) { ApplyForce(f, at, X_WF()); }
 
 void RigidBody::ApplyForce(const Eigen::Vector3d& f, const Eigen::Vector3d& at, const Eigen::Isometry3d& X) {
   body_->applyForce(Bt(f), Bt(at - X.translation()));

@@ -31,9 +31,9 @@ void UgvParams::Validate(const std::string& v) const {
   if (!(max_wheel_speed_radps > 0.0)) fail("motor speed limit must be > 0 rad/s, got " + std::to_string(max_wheel_speed_radps));
 }
 
-Ugv::Ugv(PhysicsWorld& world, const UgvParams& p, const Eigen::Isometry3d& X_TB0)
+Ugv::Ugv(PhysicsWorld& world, const UgvParams& p, const Eigen::Isometry3d& X_WB0)
     : params_(p),
-      body_(world, p.mass_kg(), BoxInertia(p.mass_kg(), p.chassis_size_m), p.chassis_size_m, X_TB0) {}
+      body_(world, p.mass_kg(), BoxInertia(p.mass_kg(), p.chassis_size_m), p.chassis_size_m, X_WB0) {}
 
 Eigen::Vector3d Ugv::HardpointF(int w) const {
   const double x = (w < 2 ? 0.5 : -0.5) * params_.wheelbase_m;
@@ -48,7 +48,7 @@ void Ugv::SetWheelSpeeds(const std::array<double, 4>& radps) {
 }
 
 bool Ugv::ApplyForces(const TerrainSurface& ground, double dt) {
-  const Eigen::Isometry3d X = body_.X_TF();
+  const Eigen::Isometry3d X = body_.X_WF();
   const Eigen::Vector3d down = -X.linear().col(2), forward = X.linear().col(0);
   const double reach = params_.suspension_travel_m + params_.wheel_radius_m;
   const double max_traction = params_.max_wheel_torque_nm / params_.wheel_radius_m;
@@ -76,7 +76,7 @@ bool Ugv::ApplyForces(const TerrainSurface& ground, double dt) {
                                      body_.PointVelocity(mount[w], X), forward, ws.speed_radps * params_.wheel_radius_m,
                                      max_traction, dt);
     if (!ws.contact.touching) continue;
-    body_.ApplyForce(ws.contact.force_T, ws.contact.point_T, X);
+    body_.ApplyForce(ws.contact.force_W, ws.contact.point_W, X);
     // Motor output power (no regeneration): drive force times wheel surface speed.
     energy_j_ += std::max(0.0, ws.contact.traction_n * ws.speed_radps * params_.wheel_radius_m) * dt;
   }

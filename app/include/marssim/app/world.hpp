@@ -15,7 +15,7 @@
 #include "marssim/terrain/height_grid.hpp"
 #include "marssim/terrain/mesh.hpp"
 #include "marssim/terrain/ray_scene.hpp"
-#include "marssim/vehicles/mission.hpp"
+#include "marssim/vehicles/fleet.hpp"
 #include "marssim/vehicles/scripted_trajectory.hpp"
 
 namespace marssim::app {

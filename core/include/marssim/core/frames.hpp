@@ -23,8 +23,9 @@ class MapFrame {
   Eigen::Vector3d ToMap(const Eigen::Vector3d& p_NP_N) const {
     return R_NM().transpose() * p_NP_N + p_MO_M_;
   }
-  /// Local ENU: map axes, origin at O (what OctoMap files use; see docs/outputs.md).
-  static Eigen::Vector3d NavToLocalEnu(const Eigen::Vector3d& p_N) { return R_NM().transpose() * p_N; }
+  /// W, local ENU: map axes with the origin at O (the physics world, the renderer and
+  /// the axes of OctoMap files; see docs/outputs.md).
+  static Eigen::Vector3d NavToWorld(const Eigen::Vector3d& p_N) { return R_NM().transpose() * p_N; }
 
  private:
   Eigen::Vector3d p_MO_M_ = Eigen::Vector3d::Zero();

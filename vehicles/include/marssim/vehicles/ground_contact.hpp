@@ -8,7 +8,7 @@
 
 namespace marssim::vehicles {
 
-/// The terrain under a point, in the physics frame T (local ENU at the scene
+/// The terrain under a point, in the physics frame W (local ENU at the scene
 /// origin), on the same triangles as the ray scene and Bullet's heightfield.
 class TerrainSurface {
  public:
@@ -16,10 +16,10 @@ class TerrainSurface {
   /// Distance from p along the unit direction u to the ground (a ray that
   /// converges in a few Newton steps on the triangle planes), with the ground
   /// normal there; nullopt off the DEM or beyond max_t.
-  std::optional<double> Ray(const Eigen::Vector3d& p_T, const Eigen::Vector3d& u_T, double max_t,
-                            Eigen::Vector3d* normal_T) const;
-  /// Ground height z_T under (x, y); nullopt off the DEM.
-  std::optional<double> Height(double x_T, double y_T, Eigen::Vector3d* normal_T = nullptr) const;
+  std::optional<double> Ray(const Eigen::Vector3d& p_W, const Eigen::Vector3d& u_W, double max_t,
+                            Eigen::Vector3d* normal_W) const;
+  /// Ground height z_W under (x, y); nullopt off the DEM.
+  std::optional<double> Height(double x_W, double y_W, Eigen::Vector3d* normal_W = nullptr) const;
 
  private:
   const terrain::HeightGrid& grid_;
@@ -41,8 +41,8 @@ struct ContactParams {
 
 struct ContactForce {
   bool touching = false;
-  Eigen::Vector3d point_T = Eigen::Vector3d::Zero();  // where the force acts
-  Eigen::Vector3d force_T = Eigen::Vector3d::Zero();  // total (normal + friction)
+  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();  // where the force acts
+  Eigen::Vector3d force_W = Eigen::Vector3d::Zero();  // total (normal + friction)
   double normal_n = 0.0;
   double traction_n = 0.0;                            // along the rolling direction (drive force)
   bool sliding = false;
@@ -51,18 +51,18 @@ struct ContactForce {
 class GroundContact {
  public:
   explicit GroundContact(const ContactParams& p = ContactParams{}) : params_(p) {}
-  /// One step: the contact hangs from `mount_T` along `down_T` (unit) with
-  /// free length `reach_m` (suspension + wheel radius); `v_mount_T` is the
-  /// mount's velocity; the wheel surface moves at `belt_mps` along `forward_T`
+  /// One step: the contact hangs from `mount_W` along `down_W` (unit) with
+  /// free length `reach_m` (suspension + wheel radius); `v_mount_W` is the
+  /// mount's velocity; the wheel surface moves at `belt_mps` along `forward_W`
   /// relative to the mount (ω·r; 0 for a foot); traction is capped at
   /// `max_traction_n` (motor torque / radius).
-  ContactForce Update(const TerrainSurface& ground, const Eigen::Vector3d& mount_T, const Eigen::Vector3d& down_T,
-                      double reach_m, const Eigen::Vector3d& v_mount_T, const Eigen::Vector3d& forward_T,
+  ContactForce Update(const TerrainSurface& ground, const Eigen::Vector3d& mount_W, const Eigen::Vector3d& down_W,
+                      double reach_m, const Eigen::Vector3d& v_mount_W, const Eigen::Vector3d& forward_W,
                       double belt_mps, double max_traction_n, double dt);
-  /// The same with the ground already found: distance along down_T and its normal.
-  ContactForce Update(std::optional<double> distance_m, const Eigen::Vector3d& normal_T, const Eigen::Vector3d& mount_T,
-                      const Eigen::Vector3d& down_T, double reach_m, const Eigen::Vector3d& v_mount_T,
-                      const Eigen::Vector3d& forward_T, double belt_mps, double max_traction_n, double dt);
+  /// The same with the ground already found: distance along down_W and its normal.
+  ContactForce Update(std::optional<double> distance_m, const Eigen::Vector3d& normal_W, const Eigen::Vector3d& mount_W,
+                      const Eigen::Vector3d& down_W, double reach_m, const Eigen::Vector3d& v_mount_W,
+                      const Eigen::Vector3d& forward_W, double belt_mps, double max_traction_n, double dt);
   void Reset();
 
  private:

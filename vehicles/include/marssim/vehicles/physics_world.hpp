@@ -27,7 +27,7 @@ namespace marssim::vehicles {
 enum CollisionGroup : int { kTerrainGroup = 1, kMeshGroup = 2, kVehicleGroup = 4 };
 
 /// The Bullet dynamics world of a run, in local ENU at the scene origin (frame
-/// T; Bullet's heightfield needs z up) under the planet's gravity. The DEM is a
+/// W; Bullet's heightfield needs z up) under the planet's gravity. The DEM is a
 /// btHeightfieldTerrainShape reading the HeightGrid's own float buffer (no
 /// copy; the grid must outlive this), with the same triangles as the ray scene
 /// (flipQuadEdges = false splits each cell along (i+1, j)–(i, j+1)). Holes are

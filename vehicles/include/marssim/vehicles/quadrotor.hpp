@@ -39,12 +39,24 @@ struct QuadrotorParams {
 /// 2800 rpm, tip Mach ≈ 0.6 in CO₂: thrust-to-weight 1.64 at Mars density;
 /// Ingenuity for scale: 1.8 kg, 0.6 m rotors at 2400–2700 rpm).
 QuadrotorParams QuadrotorPreset(const std::string& name);
+
+/// The rotors of a quadrotor at an air density ρ (momentum theory, constant
+/// coefficients): thrust per rotor T(Ω) = C_T·ρ·πR²·(ΩR)², the speed that
+/// gives a thrust, and drag torque per thrust Q/T = C_Q·R / C_T. The simulated
+/// body and the pilot's mixer use the same model.
+struct RotorModel {
+  QuadrotorParams params;
+  double rho_kgpm3 = 0.0;
+  double Thrust(double omega_radps) const;
+  double SpeedForThrust(double thrust_n) const;
+  double torque_per_thrust_m() const;
+};
 const std::vector<std::string>& QuadrotorPresetNames();
 
 class Quadrotor {
  public:
   /// Rotor order: front-left (CCW seen from above), front-right (CW), rear-right (CCW), rear-left (CW).
-  Quadrotor(PhysicsWorld& world, const QuadrotorParams& params, double air_density_kgpm3, const Eigen::Isometry3d& X_TB0);
+  Quadrotor(PhysicsWorld& world, const QuadrotorParams& params, double air_density_kgpm3, const Eigen::Isometry3d& X_WB0);
 
   void SetRotorSpeeds(const std::array<double, 4>& radps);
   /// Starts the rotors already turning at these speeds (a vehicle that begins airborne).
@@ -52,24 +64,20 @@ class Quadrotor {
   /// Rotor, drag and foot forces for one step; false when off the DEM.
   bool ApplyForces(const TerrainSurface& ground, double dt);
 
-  Eigen::Isometry3d X_TB() const { return body_.X_TB(); }
-  Eigen::Isometry3d X_TF() const { return body_.X_TF(); }
-  Eigen::Vector3d v_T() const { return body_.v_T(); }
-  Eigen::Vector3d w_T() const { return body_.w_T(); }
+  Eigen::Isometry3d X_WB() const { return body_.X_WB(); }
+  Eigen::Isometry3d X_WF() const { return body_.X_WF(); }
+  Eigen::Vector3d v_W() const { return body_.v_W(); }
+  Eigen::Vector3d w_W() const { return body_.w_W(); }
   const std::array<double, 4>& rotor_speeds() const { return speed_; }
   std::array<double, 4> thrusts_n() const;
-  /// Thrust per rotor at speed Ω and the speed that gives thrust T.
-  double Thrust(double omega) const;
-  double SpeedForThrust(double thrust_n) const;
-  double torque_per_thrust_m() const;  // Q/T = C_Q·R / C_T
+  const RotorModel& rotors() const { return rotors_; }
   const QuadrotorParams& params() const { return params_; }
-  double air_density() const { return rho_; }
   double energy_j() const { return energy_j_; }
   void Freeze() { body_.Freeze(); }
 
  private:
   QuadrotorParams params_;
-  double rho_;
+  RotorModel rotors_;
   RigidBody body_;
   std::array<double, 4> speed_{}, command_{};
   std::array<GroundContact, 4> feet_;

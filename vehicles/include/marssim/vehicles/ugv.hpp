@@ -46,18 +46,18 @@ struct WheelState {
 
 class Ugv {
  public:
-  /// Wheel order: front-left, front-right, rear-left, rear-right. X_TB0 is the
+  /// Wheel order: front-left, front-right, rear-left, rear-right. X_WB0 is the
   /// body pose (forward-right-down) to start from; the body drops onto the ground.
-  Ugv(PhysicsWorld& world, const UgvParams& params, const Eigen::Isometry3d& X_TB0);
+  Ugv(PhysicsWorld& world, const UgvParams& params, const Eigen::Isometry3d& X_WB0);
 
   void SetWheelSpeeds(const std::array<double, 4>& radps);
   /// Contact and drive forces for one step; call before PhysicsWorld::Step.
   /// Returns false when a wheel is off the DEM.
   bool ApplyForces(const TerrainSurface& ground, double dt);
 
-  Eigen::Isometry3d X_TB() const { return body_.X_TB(); }       // body (forward-right-down) in T
-  Eigen::Vector3d v_T() const { return body_.v_T(); }
-  Eigen::Vector3d w_T() const { return body_.w_T(); }
+  Eigen::Isometry3d X_WB() const { return body_.X_WB(); }       // body (forward-right-down) in W
+  Eigen::Vector3d v_W() const { return body_.v_W(); }
+  Eigen::Vector3d w_W() const { return body_.w_W(); }
   const std::array<WheelState, 4>& wheels() const { return wheels_; }
   const UgvParams& params() const { return params_; }
   double energy_j() const { return energy_j_; }

@@ -6,7 +6,7 @@
 
 namespace marssim::vehicles {
 
-/// A polyline path with progress tracking (mission legs).
+/// A mission as a polyline in W: closest points, cross-track distance and look-ahead.
 class Path {
  public:
   explicit Path(std::vector<Eigen::Vector3d> points) : p_(std::move(points)) {}

@@ -1,0 +1,246 @@
+// Vehicle physics: a UGV settling on slopes and steps, driving a course,
+// refusing to climb what it cannot; quadrotors hovering on two planets.
+#include "marssim/vehicles/fleet.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "marssim/core/atmosphere.hpp"
+#include "marssim/core/error.hpp"
+#include "marssim/core/rotation.hpp"
+#include "marssim/terrain/procedural.hpp"
+
+namespace marssim::vehicles {
+namespace {
+
+using core::DegToRad;
+
+/// A plane tilted by `slope_deg` about the horizontal axis at `axis_deg` from east.
+terrain::HeightGrid TiltedPlane(double slope_deg, double axis_deg, double size = 40.0) {
+  const int n = static_cast<int>(size / 0.1) + 1;
+  terrain::HeightGrid g(n, n, terrain::GridGeoref{0, 0, 0.1, 0.1, ""}, 0.0);
+  const double t = std::tan(DegToRad(slope_deg)), a = DegToRad(axis_deg);
+  // Gradient perpendicular to the tilt axis.
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double x = i * 0.1 - 0.5 * size, y = j * 0.1 - 0.5 * size;
+      g.at(i, j) = static_cast<float>(t * (-std::sin(a) * x + std::cos(a) * y));
+    }
+  return g;
+}
+
+struct Scene {
+  terrain::HeightGrid grid;
+  core::MapFrame frame;
+  PhysicsWorld world;
+  Scene(terrain::HeightGrid g, const core::Planet& planet)
+      : grid(std::move(g)), frame(Eigen::Vector3d(grid.east_m(grid.width() / 2), grid.north_m(grid.height() / 2), 0.0)),
+        world(grid, frame, planet) {}
+};
+
+VehicleSpec ParkedUgv(double yaw_deg = 0.0) {
+  VehicleSpec s;
+  s.name = "ugv";
+  s.params = UgvParams{};
+  s.start_yaw_rad = DegToRad(yaw_deg);
+  s.mission = {MissionWaypoint{}};
+  return s;
+}
+
+/// Roll and pitch (ZYX Euler of R_NB) of the last truth sample.
+Eigen::Vector3d FinalYpr(const VehicleRun& run) { return core::YawPitchRollFromRotation(run.truth.back().X_NB.linear()); }
+
+}  // namespace
+
+class SettleOnSlope : public ::testing::TestWithParam<double> {};
+
+TEST_P(SettleOnSlope, RollAndPitchMatchTheTenDegreePlane) {
+  const double axis = GetParam();
+  Scene scene(TiltedPlane(10.0, axis), core::Mars());
+  const auto runs = SimulateMissions(scene.world, {ParkedUgv(0.0)}, 5.0, 1000.0);
+  ASSERT_TRUE(runs[0].faults.empty()) << runs[0].faults[0].what;
+  // The plane's normal in N gives the attitude a resting body must take (yaw 0: facing north).
+  const double t = std::tan(DegToRad(10.0)), a = DegToRad(axis);
+  const double dh_de = -std::sin(a) * t, dh_dn = std::cos(a) * t;
+  const double pitch = std::atan(dh_dn);                          // nose north, up the slope if positive
+  const double roll = std::atan(-dh_de * std::cos(pitch));        // right (east) side down if positive
+  const Eigen::Vector3d ypr = FinalYpr(runs[0]);
+  std::printf("axis %3.0f°: pitch %.3f° (plane %.3f°), roll %.3f° (plane %.3f°)\n", axis, core::RadToDeg(ypr[1]),
+              core::RadToDeg(pitch), core::RadToDeg(ypr[2]), core::RadToDeg(roll));
+  EXPECT_NEAR(core::RadToDeg(ypr[1]), core::RadToDeg(pitch), 0.3);
+  EXPECT_NEAR(core::RadToDeg(ypr[2]), core::RadToDeg(roll), 0.3);
+  // And it stays put: no creep down the slope.
+  const Eigen::Vector3d moved = runs[0].truth.back().X_NB.translation() - runs[0].truth[2000].X_NB.translation();
+  EXPECT_LT(moved.norm(), 0.005);
+}
+
+INSTANTIATE_TEST_SUITE_P(Axes, SettleOnSlope, ::testing::Values(0.0, 45.0, 90.0, 135.0));
+
+TEST(Ugv, OneWheelOnATenCentimetreStep) {
+  terrain::HeightGrid g = TiltedPlane(0.0, 0.0);
+  // A block under the front-left wheel (facing north: front-left is north-west of the centre).
+  const UgvParams p;
+  for (int j = 0; j < g.height(); ++j)
+    for (int i = 0; i < g.width(); ++i) {
+      const double x = i * 0.1 - 20.0, y = j * 0.1 - 20.0;
+      if (x < -0.5 * p.track_m + 0.15 && x > -0.5 * p.track_m - 0.25 && y > 0.5 * p.wheelbase_m - 0.2 && y < 0.5 * p.wheelbase_m + 0.25)
+        g.at(i, j) = 0.10f;
+    }
+  Scene scene(std::move(g), core::Mars());
+  const auto runs = SimulateMissions(scene.world, {ParkedUgv(0.0)}, 5.0, 1000.0);
+  const Eigen::Vector3d ypr = FinalYpr(runs[0]);
+  // Four equal springs: the chassis takes the least-squares plane of the four
+  // contact heights, i.e. half the step across the wheelbase and across the track.
+  const double pitch = core::RadToDeg(std::atan(0.05 / p.wheelbase_m));
+  const double roll = core::RadToDeg(std::atan(0.05 / p.track_m));  // left side up: right side down, positive
+  std::printf("step: pitch %.3f° (geometry %.3f°), roll %.3f° (geometry %.3f°)\n", core::RadToDeg(ypr[1]), pitch,
+              core::RadToDeg(ypr[2]), roll);
+  EXPECT_NEAR(core::RadToDeg(ypr[1]), pitch, 0.5);
+  EXPECT_NEAR(core::RadToDeg(ypr[2]), roll, 0.5);
+}
+
+TEST(Quadrotor, HoverThrustEqualsWeightAndRotorSpeedScalesAsSqrtGOverRho) {
+  double omega[2];
+  int k = 0;
+  for (const core::Planet* planet : {&core::Earth(), &core::Mars()}) {
+    Scene scene(TiltedPlane(0.0, 0.0), *planet);
+    VehicleSpec s;
+    s.name = "quad";
+    s.params = QuadrotorPreset("mars_quad");
+    s.mission = {MissionWaypoint{Eigen::Vector2d::Zero(), 1.0, 3.0, 0.0}};
+    const auto runs = SimulateMissions(scene.world, {s}, 8.0, 1000.0);
+    ASSERT_TRUE(runs[0].faults.empty());
+    const auto& row = runs[0].state_rows.back();
+    const double thrust = row[5] + row[6] + row[7] + row[8];
+    const double weight = std::get<QuadrotorParams>(s.params).mass_kg * planet->surface_gravity_mps2;
+    omega[k++] = 0.25 * (row[1] + row[2] + row[3] + row[4]);
+    std::printf("%s: hover thrust %.4f N, weight %.4f N, rotor %.1f rad/s\n", planet->name.c_str(), thrust, weight,
+                omega[k - 1]);
+    EXPECT_NEAR(thrust, weight, 0.01 * weight);
+  }
+  const double rho_e = core::Atmosphere(core::Earth(), 0).density_kgpm3, rho_m = core::Atmosphere(core::Mars(), 0).density_kgpm3;
+  const double expected = std::sqrt((core::Mars().surface_gravity_mps2 / rho_m) / (core::Earth().surface_gravity_mps2 / rho_e));
+  EXPECT_NEAR(omega[1] / omega[0], expected, 0.01 * expected);
+}
+
+TEST(Quadrotor, PelicanOnMarsIsRefusedWithItsThrustToWeight) {
+  const double rho = core::Atmosphere(core::Mars(), 0).density_kgpm3;
+  const QuadrotorParams pelican = QuadrotorPreset("pelican");
+  EXPECT_NEAR(pelican.ThrustToWeight(core::Mars(), rho) / pelican.ThrustToWeight(core::Earth(), 1.225), 0.032, 0.002);
+  try {
+    pelican.Validate("uav", core::Mars(), rho);
+    FAIL() << "a Pelican must not fly on Mars";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("thrust-to-weight is 0.0"), std::string::npos) << e.what();
+  }
+  EXPECT_GE(QuadrotorPreset("mars_quad").ThrustToWeight(core::Mars(), rho), 1.5);
+}
+
+TEST(Ugv, ReportsASlopeItCannotClimbAndClimbsTwentyDegrees) {
+  for (double slope : {20.0, 40.0}) {
+    Scene scene(TiltedPlane(slope, 0.0, 30.0), core::Mars());
+    VehicleSpec s = ParkedUgv(0.0);
+    s.mission.push_back(MissionWaypoint{Eigen::Vector2d(0, 8), 0.5, 0, 0});
+    const auto runs = SimulateMissions(scene.world, {s}, 30.0, 1000.0);
+    if (slope == 20.0) {
+      EXPECT_TRUE(runs[0].faults.empty()) << runs[0].faults[0].what;
+      EXPECT_TRUE(runs[0].figures.mission_complete);
+    } else {
+      ASSERT_EQ(runs[0].faults.size(), 1u);
+      EXPECT_NE(runs[0].faults[0].what.find("cannot climb"), std::string::npos) << runs[0].faults[0].what;
+      std::printf("40°: %s at t = %.1f s\n", runs[0].faults[0].what.c_str(), runs[0].faults[0].t_s);
+    }
+  }
+}
+
+TEST(Ugv, StaysUprightAcrossATwentyDegreeSlopeAndReportsTippingOnSixtyFive) {
+  {
+    Scene scene(TiltedPlane(20.0, 0.0, 30.0), core::Mars());  // rises to the north
+    VehicleSpec s = ParkedUgv(90.0);                          // drive east, along the contour
+    s.mission.push_back(MissionWaypoint{Eigen::Vector2d(8, 0), 0.5, 0, 0});
+    const auto runs = SimulateMissions(scene.world, {s}, 25.0, 500.0);
+    EXPECT_TRUE(runs[0].faults.empty()) << runs[0].faults[0].what;
+    EXPECT_TRUE(runs[0].figures.mission_complete);
+    EXPECT_LE(runs[0].figures.cross_track_rms_m, 0.3);
+  }
+  Scene scene(TiltedPlane(65.0, 0.0, 30.0), core::Mars());
+  const auto runs = SimulateMissions(scene.world, {ParkedUgv(90.0)}, 2.0, 500.0);
+  ASSERT_EQ(runs[0].faults.size(), 1u);
+  EXPECT_NE(runs[0].faults[0].what.find("tipped over"), std::string::npos) << runs[0].faults[0].what;
+}
+
+TEST(Ugv, SkidSteerTurnsWithTheSpeedDifference) {
+  const UgvParams p;
+  const auto w = SkidSteerWheelSpeeds(p, 0.5, 0.2);
+  EXPECT_DOUBLE_EQ(w[0], w[2]);
+  EXPECT_DOUBLE_EQ(w[1], w[3]);
+  EXPECT_GT(w[1], w[0]);  // counter-clockwise: the right side runs faster
+  EXPECT_NEAR(0.5 * (w[0] + w[1]) * p.wheel_radius_m, 0.5, 1e-12);
+}
+
+TEST(Ugv, DrivesA200mCourseOnMarsTerrainWithin30cmCrossTrackRms) {
+  terrain::TerrainGeneration c;
+  c.size_x_m = c.size_y_m = 80.0;
+  c.resolution_m = 0.2;
+  c.detail.seed = 5;
+  c.detail.crater_density_per_km2 = 400;
+  c.detail.rock_area_fraction = 0.02;
+  c.detail.roughness_rms_m = 0.03;
+  Scene scene(terrain::GenerateTerrain(c), core::Mars());
+  VehicleSpec s = ParkedUgv(0.0);
+  // A 50 m square, driven once around from its south-west corner: 200 m.
+  s.mission = {MissionWaypoint{Eigen::Vector2d(-25, -25)}, MissionWaypoint{Eigen::Vector2d(-25, 25), 0.5},
+               MissionWaypoint{Eigen::Vector2d(25, 25), 0.5}, MissionWaypoint{Eigen::Vector2d(25, -25), 0.5},
+               MissionWaypoint{Eigen::Vector2d(-25, -25), 0.5}};
+  const auto runs = SimulateMissions(scene.world, {s}, 480.0, 500.0);
+  ASSERT_TRUE(runs[0].faults.empty()) << runs[0].faults[0].what;
+  std::printf("course: cross-track RMS %.3f m, max %.3f m, energy %.0f J, complete %d\n", runs[0].figures.cross_track_rms_m,
+              runs[0].figures.cross_track_max_m, runs[0].figures.energy_j, runs[0].figures.mission_complete);
+  EXPECT_TRUE(runs[0].figures.mission_complete);
+  EXPECT_LE(runs[0].figures.cross_track_rms_m, 0.3);
+}
+
+TEST(Ugv, DrivingOffTheDemIsAReportedFaultAndTheVehicleStops) {
+  Scene scene(TiltedPlane(0.0, 0.0, 10.0), core::Mars());
+  VehicleSpec s = ParkedUgv(0.0);
+  s.mission.push_back(MissionWaypoint{Eigen::Vector2d(0, 4.95), 0.5, 0, 0});  // the DEM ends at 5 m
+  const auto runs = SimulateMissions(scene.world, {s}, 20.0, 500.0);
+  ASSERT_EQ(runs[0].faults.size(), 1u);
+  EXPECT_NE(runs[0].faults[0].what.find("left the DEM"), std::string::npos) << runs[0].faults[0].what;
+  // Stopped where it was: the pose no longer changes.
+  const auto& last = runs[0].truth.back().X_NB.translation();
+  EXPECT_LT((last - runs[0].truth[runs[0].truth.size() - 100].X_NB.translation()).norm(), 1e-9);
+}
+
+TEST(Quadrotor, SameMissionTwiceGivesIdenticalTruth) {
+  std::vector<Waypoint> truth[2];
+  for (auto& t : truth) {
+    Scene scene(TiltedPlane(0.0, 0.0), core::Mars());
+    VehicleSpec s;
+    s.name = "quad";
+    s.params = QuadrotorPreset("mars_quad");
+    s.mission = {MissionWaypoint{Eigen::Vector2d(-5, 0), 2.0, 4.0}, MissionWaypoint{Eigen::Vector2d(5, 3), 2.0, 6.0}};
+    t = SimulateMissions(scene.world, {s}, 6.0, 500.0)[0].truth;
+  }
+  ASSERT_EQ(truth[0].size(), truth[1].size());
+  for (std::size_t k = 0; k < truth[0].size(); ++k) {
+    ASSERT_TRUE(truth[0][k].X_NB.matrix() == truth[1][k].X_NB.matrix()) << k;
+  }
+}
+
+TEST(Ugv, BadParametersNameTheVehicle) {
+  UgvParams p;
+  p.chassis_mass_kg = 0;
+  EXPECT_THROW(p.Validate("rover1"), core::InputError);
+  p = UgvParams{};
+  p.max_wheel_torque_nm = 0;
+  try {
+    p.Validate("rover1");
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicle 'rover1': motor torque limit"), std::string::npos);
+  }
+}
+
+}  // namespace marssim::vehicles

@@ -1,0 +1,96 @@
+#pragma once
+// The fleet: every vehicle with a mission, its simulated body in one Bullet
+// world and its pilot, advanced one physics step at a time.
+#include <Eigen/Geometry>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "marssim/core/time.hpp"
+#include "marssim/vehicles/mission.hpp"
+#include "marssim/vehicles/physics_world.hpp"
+#include "marssim/vehicles/pilots.hpp"
+#include "marssim/vehicles/scripted_trajectory.hpp"
+
+namespace marssim::vehicles {
+
+/// A runtime fault: reported with its time; the vehicle stops there, the run goes on.
+struct VehicleFault {
+  double t_s;
+  std::string what;
+};
+
+/// A mission's figures so far.
+struct MissionFigures {
+  double cross_track_rms_m = 0.0;
+  double cross_track_max_m = 0.0;
+  double energy_j = 0.0;
+  bool mission_complete = false;
+};
+
+class Fleet {
+ public:
+  /// Bodies start at their missions' first waypoints (mission.hpp); a UAV that
+  /// starts airborne has its rotors spun up to hover. Throws an InputError
+  /// naming a quadrotor that cannot hover in the air at the scene origin.
+  /// `physics` must outlive the fleet.
+  Fleet(PhysicsWorld& physics, std::vector<VehicleSpec> specs, double physics_rate_hz);
+  ~Fleet();
+  Fleet(const Fleet&) = delete;
+  Fleet& operator=(const Fleet&) = delete;
+
+  std::size_t size() const { return members_.size(); }
+  const VehicleSpec& spec(std::size_t k) const;
+  core::Time time() const { return t_; }   // truth time of the current state
+  core::Time step() const { return step_; }
+
+  /// Vehicle k's true state now, in W.
+  FollowedState Truth(std::size_t k) const;
+  /// The same pose in N (body forward-right-down).
+  Eigen::Isometry3d X_NB(std::size_t k) const;
+
+  /// One physics step: each running vehicle's pilot follows `followed[k]`
+  /// (one per vehicle), forces are applied and faults checked at the current
+  /// time, then Bullet advances by step().
+  void Step(const std::vector<FollowedState>& followed);
+  /// The same with every pilot following its vehicle's truth.
+  void Step();
+
+  bool stopped(std::size_t k) const;
+  const std::vector<VehicleFault>& faults(std::size_t k) const;
+  /// The wheel (UGV) or rotor (UAV) state now, and its column names.
+  const std::vector<std::string>& state_header(std::size_t k) const;
+  std::vector<double> StateRow(std::size_t k) const;
+  MissionFigures Figures(std::size_t k) const;
+
+ private:
+  struct Member;
+  void Control(Member& m, const FollowedState& followed);
+
+  PhysicsWorld& physics_;
+  TerrainSurface ground_;
+  std::vector<std::unique_ptr<Member>> members_;
+  core::Time t_ = 0, step_;
+  double dt_;
+};
+
+/// What a vehicle did in SimulateMissions: truth at the physics rate, its
+/// wheel or rotor states at 100 Hz, its faults and its mission figures.
+struct VehicleRun {
+  std::vector<Waypoint> truth;            // X_NB, body forward-right-down, in N
+  std::vector<std::string> state_header;  // columns of state_rows after t_s
+  std::vector<std::vector<double>> state_rows;
+  std::vector<VehicleFault> faults;
+  MissionFigures figures;
+};
+
+/// Runs a fleet guided by truth from 0 to `duration_s`, recording what
+/// VehicleRun holds. `progress`, when given, hears the simulated time about
+/// once per simulated second.
+std::vector<VehicleRun> SimulateMissions(PhysicsWorld& world, const std::vector<VehicleSpec>& specs, double duration_s,
+                                         double physics_rate_hz,
+                                         const std::function<void(double sim_s)>& progress = nullptr);
+
+}  // namespace marssim::vehicles

@@ -1,0 +1,194 @@
+#include "marssim/vehicles/fleet.hpp"
+
+#include <cmath>
+#include <optional>
+#include <sstream>
+
+#include "marssim/core/atmosphere.hpp"
+#include "marssim/core/rotation.hpp"
+
+namespace marssim::vehicles {
+namespace {
+
+using core::Time;
+
+constexpr double kStateRateHz = 100.0;
+constexpr double kStallS = 3.0;          // moving at under a fifth of the commanded speed this long is a stall
+constexpr double kTipOverDeg = 60.0;     // body z this far from the vertical: tipped over
+
+std::string Fixed(double v, int digits) {
+  std::ostringstream s;
+  s.precision(digits);
+  s << std::fixed << v;
+  return s.str();
+}
+
+double SlopeDeg(const TerrainSurface& ground, const Eigen::Vector3d& q) {
+  Eigen::Vector3d n;
+  if (!ground.Height(q.x(), q.y(), &n)) return 0.0;
+  return core::RadToDeg(std::acos(std::clamp(n.z(), -1.0, 1.0)));
+}
+
+}  // namespace
+
+struct Fleet::Member {
+  VehicleSpec spec;
+  std::unique_ptr<Ugv> ugv;
+  std::unique_ptr<Quadrotor> quad;
+  std::optional<UgvPilot> ugv_pilot;
+  std::optional<QuadrotorPilot> quad_pilot;
+  std::vector<std::string> header;
+  std::vector<VehicleFault> faults;
+  double stall_s = 0.0;
+  bool stopped = false;
+
+  FollowedState Truth() const {
+    if (ugv) return {ugv->X_WB(), ugv->v_W(), ugv->w_W()};
+    return {quad->X_WB(), quad->v_W(), quad->w_W()};
+  }
+  const MissionProgress& progress() const { return ugv_pilot ? ugv_pilot->progress() : quad_pilot->progress(); }
+};
+
+Fleet::Fleet(PhysicsWorld& physics, std::vector<VehicleSpec> specs, double rate_hz)
+    : physics_(physics), ground_(physics.grid(), physics.frame()), step_(core::FromSeconds(1.0 / rate_hz)),
+      dt_(1.0 / rate_hz) {
+  const core::Planet& planet = physics.planet();
+  const double rho = core::Atmosphere(planet, physics.frame().origin_M().z()).density_kgpm3;
+  for (VehicleSpec& spec : specs) {
+    auto m = std::make_unique<Member>();
+    m->spec = std::move(spec);
+    const VehicleSpec& s = m->spec;
+    if (s.is_ugv()) {
+      const UgvParams& p = std::get<UgvParams>(s.params);
+      m->ugv = std::make_unique<Ugv>(physics, p, UgvStartPose(ground_, s, p));
+      m->ugv_pilot.emplace(ground_, s);
+      for (const char* c : {"wheel_radps", "normal_n", "traction_n"})
+        for (const char* w : {"fl", "fr", "rl", "rr"}) m->header.push_back(std::string(c) + "_" + w);
+    } else {
+      const QuadrotorParams& p = std::get<QuadrotorParams>(s.params);
+      p.Validate(s.name, planet, rho);
+      m->quad = std::make_unique<Quadrotor>(physics, p, rho, QuadrotorStartPose(ground_, s, p));
+      if (StartsAirborne(s)) {
+        const double hover = m->quad->rotors().SpeedForThrust(p.mass_kg * planet.surface_gravity_mps2 / 4.0);
+        m->quad->SpinUp({hover, hover, hover, hover});
+      }
+      m->quad_pilot.emplace(ground_, s, planet.surface_gravity_mps2, rho);
+      for (const char* c : {"rotor_radps", "thrust_n"})
+        for (int r = 0; r < 4; ++r) m->header.push_back(std::string(c) + "_" + std::to_string(r));
+    }
+    members_.push_back(std::move(m));
+  }
+}
+
+Fleet::~Fleet() = default;
+
+const VehicleSpec& Fleet::spec(std::size_t k) const { return members_.at(k)->spec; }
+FollowedState Fleet::Truth(std::size_t k) const { return members_.at(k)->Truth(); }
+
+Eigen::Isometry3d Fleet::X_NB(std::size_t k) const {
+  const Eigen::Isometry3d X_WB = Truth(k).X_WB;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = core::MapFrame::R_NM() * X_WB.linear();
+  X.translation() = core::MapFrame::R_NM() * X_WB.translation();
+  return X;
+}
+
+void Fleet::Step() {
+  std::vector<FollowedState> truth;
+  for (const auto& m : members_) truth.push_back(m->Truth());
+  Step(truth);
+}
+
+void Fleet::Step(const std::vector<FollowedState>& followed) {
+  for (std::size_t k = 0; k < members_.size(); ++k) {
+    if (!members_[k]->stopped) Control(*members_[k], followed.at(k));
+  }
+  physics_.Step(dt_);
+  t_ += step_;
+}
+
+void Fleet::Control(Member& m, const FollowedState& followed) {
+  const FollowedState truth = m.Truth();
+  bool on_dem;
+  if (m.ugv) {
+    const UgvCommand c = m.ugv_pilot->Control(followed, dt_);
+    m.ugv->SetWheelSpeeds(c.wheel_radps);
+    const double forward = truth.v_WB_W.dot(truth.X_WB.linear().col(0));
+    m.stall_s = (c.forward_speed_mps > 0.05 && forward < 0.2 * c.forward_speed_mps) ? m.stall_s + dt_ : 0.0;
+    on_dem = m.ugv->ApplyForces(ground_, dt_);
+  } else {
+    m.quad->SetRotorSpeeds(m.quad_pilot->Control(followed, dt_));
+    on_dem = m.quad->ApplyForces(ground_, dt_);
+  }
+  const Eigen::Isometry3d& X = truth.X_WB;
+  std::string fault;
+  if (!on_dem) {
+    fault = "left the DEM at local (" + Fixed(X.translation().x(), 2) + ", " + Fixed(X.translation().y(), 2) + ") m; stopped";
+  } else if (-X.linear().col(2).z() < std::cos(core::DegToRad(kTipOverDeg))) {
+    fault = "tipped over; stopped";
+  } else if (m.stall_s > kStallS) {
+    fault = "cannot climb: stalled for 3 s on a " + Fixed(SlopeDeg(ground_, X.translation()), 1) + "° slope; stopped";
+  }
+  if (fault.empty()) return;
+  m.faults.push_back({core::ToSeconds(t_), fault});
+  m.stopped = true;
+  if (m.ugv) m.ugv->Freeze();
+  if (m.quad) m.quad->Freeze();
+}
+
+bool Fleet::stopped(std::size_t k) const { return members_.at(k)->stopped; }
+const std::vector<VehicleFault>& Fleet::faults(std::size_t k) const { return members_.at(k)->faults; }
+const std::vector<std::string>& Fleet::state_header(std::size_t k) const { return members_.at(k)->header; }
+
+std::vector<double> Fleet::StateRow(std::size_t k) const {
+  const Member& m = *members_.at(k);
+  std::vector<double> row;
+  if (m.ugv) {
+    for (const auto& w : m.ugv->wheels()) row.push_back(w.speed_radps);
+    for (const auto& w : m.ugv->wheels()) row.push_back(w.contact.normal_n);
+    for (const auto& w : m.ugv->wheels()) row.push_back(w.contact.traction_n);
+  } else {
+    for (double w : m.quad->rotor_speeds()) row.push_back(w);
+    for (double f : m.quad->thrusts_n()) row.push_back(f);
+  }
+  return row;
+}
+
+MissionFigures Fleet::Figures(std::size_t k) const {
+  const Member& m = *members_.at(k);
+  const MissionProgress& p = m.progress();
+  return {p.cross_track_rms_m(), p.cross_track_max_m(), m.ugv ? m.ugv->energy_j() : m.quad->energy_j(), p.done()};
+}
+
+std::vector<VehicleRun> SimulateMissions(PhysicsWorld& world, const std::vector<VehicleSpec>& specs, double duration_s,
+                                         double rate_hz, const std::function<void(double)>& progress) {
+  Fleet fleet(world, specs, rate_hz);
+  std::vector<VehicleRun> runs(specs.size());
+  const Time end = core::FromSeconds(duration_s);
+  const int state_every = std::max(1, static_cast<int>(std::lround(rate_hz / kStateRateHz)));
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    runs[k].state_header = fleet.state_header(k);
+    runs[k].truth.reserve(static_cast<std::size_t>(end / fleet.step()) + 2);
+  }
+  for (std::int64_t n = 0; fleet.time() <= end; ++n) {
+    const Time t = fleet.time();
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      runs[k].truth.push_back({t, fleet.X_NB(k)});
+      if (n % state_every != 0) continue;
+      std::vector<double> row{core::ToSeconds(t)};
+      const std::vector<double> state = fleet.StateRow(k);
+      row.insert(row.end(), state.begin(), state.end());
+      runs[k].state_rows.push_back(std::move(row));
+    }
+    if (t == end) break;
+    fleet.Step();
+    if (progress && t % core::kNanosecondsPerSecond < fleet.step()) progress(core::ToSeconds(t));
+  }
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    runs[k].faults = fleet.faults(k);
+    runs[k].figures = fleet.Figures(k);
+  }
+  return runs;
+}
+
+}  // namespace marssim::vehicles

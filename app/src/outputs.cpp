@@ -99,7 +99,7 @@ void PlyStream::Close() {
   if (std::fclose(file_.release()) != 0 || !ok) throw core::InputError(path_ + ": write failed");
 }
 
-void WriteTum(const std::string& path, const core::MapFrame& frame, const vehicles::ScriptedTrajectory& truth) {
+void WriteTum(const std::string& path, const core::MapFrame& frame, const vehicles::Trajectory& truth) {
   const OutputFile f = CreateOutputFile(path);
   std::fprintf(f.get(), "# marssim truth: t[s] x y z [map m] qx qy qz qw (R_MB, body x fwd y right z down)\n");
   for (const auto& w : truth.waypoints()) {

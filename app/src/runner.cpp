@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -20,6 +21,7 @@
 #include "marssim/estimation/occupancy_mapper.hpp"
 #include "marssim/terrain/dem_io.hpp"
 #include "scans.hpp"
+#include "vehicle_motion.hpp"
 
 namespace marssim::app {
 namespace {
@@ -63,12 +65,12 @@ nlohmann::ordered_json StatsJson(const ErrorStats& s) {
 }
 
 /// Wheel or rotor states of a physics vehicle at 100 Hz.
-void WriteStates(const std::string& path, const vehicles::VehicleRun& run) {
+void WriteStates(const std::string& path, const StateLog& log) {
   const OutputFile f = CreateOutputFile(path);
   std::fprintf(f.get(), "t_true_s");
-  for (const auto& c : run.state_header) std::fprintf(f.get(), ",%s", c.c_str());
+  for (const auto& c : log.header) std::fprintf(f.get(), ",%s", c.c_str());
   std::fprintf(f.get(), "\n");
-  for (const auto& row : run.state_rows) {
+  for (const auto& row : log.rows) {
     std::fprintf(f.get(), "%.6f", row[0]);
     for (std::size_t k = 1; k < row.size(); ++k) std::fprintf(f.get(), ",%.6g", row[k]);
     std::fprintf(f.get(), "\n");
@@ -86,8 +88,12 @@ void MakeDirs(const std::string& out) {
 }  // namespace
 
 struct Simulation::State {
-  explicit State(const World& world) : w(world) {}
+  explicit State(const World& world) : w(world), motion(world) {
+    for (const VehicleModel& v : world.vehicles) clocks.emplace_back(v.clock);
+  }
   const World& w;
+  VehicleMotion motion;
+  std::vector<sensors::ReadoutClock> clocks;  // per vehicle
   fs::path out;
   std::vector<ScanJob> jobs;
   std::size_t next_job = 0;
@@ -111,7 +117,7 @@ struct Simulation::State {
 Simulation::Simulation(const World& w, const std::string& out_dir, bool progress) : s_(std::make_unique<State>(w)) {
   s_->jobs = PlanScans(w);
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) s_->gathered.emplace_back(w.config.evaluation);
-  for (const VehicleInstance& v : w.vehicles) s_->latest.emplace_back(v.lasers.size());
+  for (const VehicleModel& v : w.vehicles) s_->latest.emplace_back(v.lasers.size());
   for (std::size_t k = 0; k <= w.vehicles.size(); ++k) s_->maps.emplace_back(w.config.mapping);
   s_->progress = std::make_unique<ProgressLine>(progress);
   if (!out_dir.empty()) {
@@ -135,10 +141,14 @@ void Simulation::AdvanceTo(Time t) {
     const Time chunk_end = std::min(t, s.jobs[s.next_job].t_first + kChunk);
     std::size_t stop = s.next_job;
     while (stop < s.jobs.size() && s.jobs[stop].t_first < chunk_end) ++stop;
+    s.motion.AdvanceTo(s.jobs[stop - 1].t_first + kLongestScan);  // every beam of the chunk has fired
+    s.timer.Lap("physics");
     s.SimulateChunk(s.next_job, stop);
     s.next_job = stop;
     s.progress->Update("sim", core::ToSeconds(chunk_end), s.w.config.duration_s, s.wall());
   }
+  s.motion.AdvanceTo(t);
+  s.timer.Lap("physics");
   s.now = std::max(s.now, t);
 }
 
@@ -146,7 +156,7 @@ void Simulation::State::SimulateChunk(std::size_t begin, std::size_t end) {
   std::vector<ScanOutput> results(end - begin);
   std::vector<std::vector<float>> distances(end - begin);
   core::ParallelFor(results.size(), [&](std::size_t i) {
-    results[i] = SimulateScan(w, jobs[begin + i]);
+    results[i] = SimulateScan(w, motion.truth(jobs[begin + i].vehicle), clocks[jobs[begin + i].vehicle], jobs[begin + i]);
     if (streams) distances[i] = SurfaceDistances(*w.scene, results[i].points_N, results[i].normals_N);
   });
   timer.Lap("lasers");
@@ -198,6 +208,8 @@ Time Simulation::time() const { return s_->now; }
 Time Simulation::end() const { return core::FromSeconds(s_->w.config.duration_s); }
 double Simulation::wall_s() const { return s_->wall(); }
 const World& Simulation::world() const { return s_->w; }
+const vehicles::Trajectory& Simulation::truth(std::size_t vehicle) const { return s_->motion.truth(vehicle); }
+std::vector<Fault> Simulation::faults() const { return s_->motion.faults(); }
 const std::vector<Eigen::Vector3d>& Simulation::cloud_N(std::size_t vehicle) const {
   return s_->gathered.at(vehicle).sample.points();
 }
@@ -214,7 +226,9 @@ void Simulation::WriteOutputs() {
 
 void Simulation::State::Write() {
   timer.Lap("lasers");
-  const std::vector<Saturation> saturation = WriteInertialStreams(w, out);
+  std::vector<const vehicles::Trajectory*> truth;
+  for (std::size_t v = 0; v < w.vehicles.size(); ++v) truth.push_back(&motion.truth(v));
+  const std::vector<Saturation> saturation = WriteInertialStreams(w, truth, clocks, out);
   timer.Lap("inertial sensors");
 
   nlohmann::ordered_json summary;
@@ -230,29 +244,30 @@ void Simulation::State::Write() {
 
   nlohmann::ordered_json vehicles = nlohmann::ordered_json::array();
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
-    const VehicleInstance& vi = w.vehicles[v];
+    const VehicleModel& vi = w.vehicles[v];
     VehicleState& s = gathered[v];
     s.cloud->Close();
     maps[v].WriteBinary((out / "maps" / (vi.name + ".bt")).string());
-    WriteTum((out / "trajectories" / (vi.name + "_truth.tum")).string(), w.frame, vi.truth);
+    WriteTum((out / "trajectories" / (vi.name + "_truth.tum")).string(), w.frame, motion.truth(v));
     nlohmann::ordered_json j;
     j["name"] = vi.name;
     j["kind"] = vi.kind;
     j["scans"] = s.scans;
     j["points"] = s.points;
-    j["distance_travelled_m"] = vi.truth.PathLength();
+    j["distance_travelled_m"] = motion.truth(v).PathLength();
     j["surface_distance"] = StatsJson(s.surface.Stats());
     j["surface_distance_terrain"] = StatsJson(s.on_terrain.Stats());
     j["surface_distance_meshes"] = StatsJson(s.on_meshes.Stats());
     j["map_occupied_voxels"] = maps[v].occupied_leaf_count();
     j["map_tiles"] = maps[v].tiles().size();
     j["evaluation_sample_points"] = s.sample.points().size();
-    if (vi.physics) {
-      j["mission_complete"] = vi.physics->figures.mission_complete;
-      j["cross_track_rms_m"] = vi.physics->figures.cross_track_rms_m;
-      j["cross_track_max_m"] = vi.physics->figures.cross_track_max_m;
-      j["energy_j"] = vi.physics->figures.energy_j;
-      WriteStates((out / "states" / (vi.name + ".csv")).string(), *vi.physics);
+    if (motion.has_mission(v)) {
+      const vehicles::MissionFigures f = motion.figures(v);
+      j["mission_complete"] = f.mission_complete;
+      j["cross_track_rms_m"] = f.cross_track_rms_m;
+      j["cross_track_max_m"] = f.cross_track_max_m;
+      j["energy_j"] = f.energy_j;
+      WriteStates((out / "states" / (vi.name + ".csv")).string(), motion.states(v));
     }
     vehicles.push_back(j);
     progress->Update("writing", static_cast<double>(v + 1), static_cast<double>(w.vehicles.size()), wall(), "vehicles");
@@ -274,7 +289,7 @@ void Simulation::State::Write() {
 
   timer.Lap("writing");
   nlohmann::ordered_json faults = nlohmann::ordered_json::array();
-  for (const Fault& f : w.faults) faults.push_back({{"vehicle", f.vehicle}, {"t_s", f.t_s}, {"what", f.what}});
+  for (const Fault& f : motion.faults()) faults.push_back({{"vehicle", f.vehicle}, {"t_s", f.t_s}, {"what", f.what}});
   summary["faults"] = faults;
   nlohmann::ordered_json held = nlohmann::ordered_json::array();
   for (const Saturation& s : saturation) {
@@ -324,6 +339,12 @@ nlohmann::ordered_json Simulation::State::Overlaps() {
                         {"p95_m", s.p95_m}});
   }
   return overlaps;
+}
+
+void ReportFaults(const Simulation& sim) {
+  for (const Fault& f : sim.faults()) {
+    std::cerr << "marssim: fault: vehicle '" << f.vehicle << "' at t = " << f.t_s << " s " << f.what << "\n";
+  }
 }
 
 void RunScene(const World& w, const RunOptions& options) {

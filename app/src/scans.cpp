@@ -35,13 +35,14 @@ std::vector<ScanJob> PlanScans(const World& w) {
   return jobs;
 }
 
-ScanOutput SimulateScan(const World& w, const ScanJob& job) {
-  const VehicleInstance& vehicle = w.vehicles[job.vehicle];
+ScanOutput SimulateScan(const World& w, const vehicles::Trajectory& truth_NB, const sensors::ReadoutClock& clock,
+                        const ScanJob& job) {
+  const VehicleModel& vehicle = w.vehicles[job.vehicle];
   const LaserInstance& laser = vehicle.lasers[job.laser];
   const Time span = sensors::kUtmScanPeriod * laser.model.config().beam_count() / sensors::kUtmStepsPerRevolution;
   const Time dt = std::max<Time>(1, span / kKnotsPerScan);
   const core::PoseTrack truth = core::PoseTrack::Sample(job.t_first, dt, kKnotsPerScan, [&](Time t) {
-    return vehicle.truth.X_NB(t) * laser.mount.X_BL(t);
+    return truth_NB.X_NB(t) * laser.mount.X_BL(t);
   });
   core::RandomStream rng = core::RandomStream::Derive(w.config.seed, vehicle.name, laser.name, job.index);
   terrain::RayBatch rays;
@@ -56,7 +57,7 @@ ScanOutput SimulateScan(const World& w, const ScanJob& job) {
   // (A fixed mount has no encoder: its view is the truth track itself.)
   const core::PoseTrack belief =
       !laser.mount.is_turret() ? truth : core::PoseTrack::Sample(job.t_first, dt, kKnotsPerScan, [&](Time t) {
-        return vehicle.truth.X_NB(t) * laser.mount.X_BL_AtAngle(encoder + rate * core::ToSeconds(t - job.t_first));
+        return truth_NB.X_NB(t) * laser.mount.X_BL_AtAngle(encoder + rate * core::ToSeconds(t - job.t_first));
       });
   ScanOutput out;
   estimation::ProjectScan(scan, belief, &out.points_N);
@@ -68,13 +69,13 @@ ScanOutput SimulateScan(const World& w, const ScanJob& job) {
   out.origin_N = belief.At(job.t_first + span / 2).translation();
   // The vehicle sees readout-unit stamps only; the projection above used truth time.
   out.scan = std::move(scan);
-  out.scan.stamp = vehicle.clock.Stamp(job.t_first);
+  out.scan.stamp = clock.Stamp(job.t_first);
   out.sync = comm::TurretSync{out.scan.stamp, encoder, rate};
   return out;
 }
 
 ScanStreams::ScanStreams(const World& w, const fs::path& out) {
-  for (const VehicleInstance& v : w.vehicles) {
+  for (const VehicleModel& v : w.vehicles) {
     const fs::path dir = out / "sensors" / v.name;
     fs::create_directories(dir);
     std::vector<OutputFile> lasers;

@@ -32,15 +32,20 @@ struct ScanOutput {
 
 /// Every scan of every laser that ends within the scene, in order of start time.
 std::vector<ScanJob> PlanScans(const World& w);
-/// One scan, each beam at its firing time; deterministic in (seed, vehicle, laser, index).
-ScanOutput SimulateScan(const World& w, const ScanJob& job);
+/// The longest a scan takes from its first beam to its last: truth must be
+/// final this far past a scan's t_first before it is simulated.
+constexpr core::Time kLongestScan = sensors::kUtmScanPeriod;
+/// One scan, each beam at its firing time from the vehicle's truth, stamped by
+/// its clock; deterministic in (seed, vehicle, laser, index).
+ScanOutput SimulateScan(const World& w, const vehicles::Trajectory& truth, const sensors::ReadoutClock& clock,
+                        const ScanJob& job);
 
 /// The laser and turret streams of every vehicle, written scan by scan
 /// (docs/outputs.md: OUT/sensors/<vehicle>/laser_<laser>.csv and turret.csv).
 class ScanStreams {
  public:
   ScanStreams(const World& w, const std::filesystem::path& out);
-  void Write(const World& w, const ScanJob& job, const ScanOutput& r);
+  void Write(const World& w, const ScanJob& job, const ScanOutput& r);  // r is job's scan
 
  private:
   std::vector<std::vector<OutputFile>> laser_files_;

@@ -22,7 +22,7 @@ Eigen::Vector3d BodyRate(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b,
 
 }  // namespace
 
-VehicleKinematics::VehicleKinematics(const vehicles::ScriptedTrajectory& truth, const core::Planet& planet,
+VehicleKinematics::VehicleKinematics(const vehicles::Trajectory& truth, const core::Planet& planet,
                                      double latitude) {
   const auto& w = truth.waypoints();
   const Eigen::Vector3d w_IN_N = planet.rotation_rate_radps * Eigen::Vector3d(std::cos(latitude), 0, -std::sin(latitude));
@@ -74,7 +74,9 @@ sensors::ImuKinematics VehicleKinematics::At(Time t) const {
   return q;
 }
 
-std::vector<Saturation> WriteInertialStreams(const World& w, const std::filesystem::path& out) {
+std::vector<Saturation> WriteInertialStreams(const World& w, const std::vector<const vehicles::Trajectory*>& truth_NB,
+                                             const std::vector<sensors::ReadoutClock>& clocks,
+                                             const std::filesystem::path& out) {
   const Time end = core::FromSeconds(w.config.duration_s);
   std::vector<Saturation> saturated;
   auto note = [&](Saturation& s, bool held, Time t) {
@@ -85,12 +87,15 @@ std::vector<Saturation> WriteInertialStreams(const World& w, const std::filesyst
   auto keep = [&](const Saturation& s) {
     if (s.samples > 0) saturated.push_back(s);
   };
-  for (const VehicleInstance& v : w.vehicles) {
+  for (std::size_t k = 0; k < w.vehicles.size(); ++k) {
+    const VehicleModel& v = w.vehicles[k];
+    const vehicles::Trajectory& truth = *truth_NB[k];
+    const sensors::ReadoutClock& clock = clocks[k];
     if (!v.imu && !v.barometer) continue;
     const std::filesystem::path dir = out / "sensors" / v.name;
     std::filesystem::create_directories(dir);
     if (v.imu) {
-      const VehicleKinematics kinematics(v.truth, *w.planet, w.latitude_rad);
+      const VehicleKinematics kinematics(truth, *w.planet, w.latitude_rad);
       sensors::Imu imu(*v.imu, core::RandomStream::Derive(w.config.seed, v.name, "imu"));
       const OutputFile f = CreateOutputFile((dir / "imu.csv").string());
       std::fprintf(f.get(), "t_true_s,stamp_s,gx_radps,gy_radps,gz_radps,ax_mps2,ay_mps2,az_mps2\n");
@@ -100,7 +105,7 @@ std::vector<Saturation> WriteInertialStreams(const World& w, const std::filesyst
         note(gyro, r.gyro_saturated, t);
         note(accel, r.accel_saturated, t);
         std::fprintf(f.get(), "%.9f,%.9f,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e\n", core::ToSeconds(t),
-                     core::ToSeconds(v.clock.Stamp(t)), r.gyro_radps.x(), r.gyro_radps.y(), r.gyro_radps.z(),
+                     core::ToSeconds(clock.Stamp(t)), r.gyro_radps.x(), r.gyro_radps.y(), r.gyro_radps.z(),
                      r.accel_mps2.x(), r.accel_mps2.y(), r.accel_mps2.z());
       }
       keep(gyro);
@@ -113,11 +118,11 @@ std::vector<Saturation> WriteInertialStreams(const World& w, const std::filesyst
       Saturation held{v.name, "barometer"};
       for (Time t = 0; t <= end; t += baro.period()) {
         // Altitude above the planet's datum: the map elevation of the body origin.
-        const double h = w.frame.ToMap(v.truth.X_NB(t).translation()).z();
+        const double h = w.frame.ToMap(truth.X_NB(t).translation()).z();
         bool at_limit = false;
         const double reading = baro.Read(core::Atmosphere(*w.planet, h).pressure_pa, &at_limit);
         note(held, at_limit, t);
-        std::fprintf(f.get(), "%.9f,%.9f,%.6f\n", core::ToSeconds(t), core::ToSeconds(v.clock.Stamp(t)), reading);
+        std::fprintf(f.get(), "%.9f,%.9f,%.6f\n", core::ToSeconds(t), core::ToSeconds(clock.Stamp(t)), reading);
       }
       keep(held);
     }

@@ -25,24 +25,57 @@ Eigen::Vector3f PointW(const Eigen::Vector3d& p_N) { return core::MapFrame::NavT
 
 std::vector<std::string> Kinds(const World& w) {
   std::vector<std::string> kinds;
-  for (const VehicleInstance& v : w.vehicles) kinds.push_back(v.kind);
+  for (const VehicleModel& v : w.vehicles) kinds.push_back(v.kind);
   return kinds;
+}
+
+/// The truth pose of a vehicle at t as drawn: body forward-left-up in W.
+Eigen::Isometry3d BodyPoseW(const vehicles::Trajectory& truth_NB, core::Time t) {
+  // B is forward-right-down; the models are forward-left-up (a half turn about x).
+  Eigen::Isometry3d X_BF = Eigen::Isometry3d::Identity();
+  X_BF.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  return ToW(truth_NB.X_NB(t) * X_BF);
+}
+
+/// Where a vehicle is meant to be within the scene, in W (the future is not
+/// simulated yet): its route's waypoints at their heights above the ground, up
+/// to where it gets by the scene's end at the legs' speeds (holds included).
+std::vector<Eigen::Vector3d> RoutePointsW(const World& w, std::size_t v) {
+  const VehicleConfig& c = w.config.vehicles[v];
+  const Eigen::Vector3d& o = w.frame.origin_M();
+  std::vector<Eigen::Vector3d> points;
+  auto add = [&](const Eigen::Vector2d& en_M, double agl) {
+    const double ground = w.grid->ElevationAt(en_M.x(), en_M.y()).value_or(o.z());
+    points.emplace_back(en_M.x() - o.x(), en_M.y() - o.y(), ground + agl - o.z());
+  };
+  double t_s = 0.0;
+  for (std::size_t k = 0; k < c.mission.size() && t_s <= w.config.duration_s; ++k) {
+    const MissionWaypointConfig& m = c.mission[k];
+    Eigen::Vector2d at(m.east_m, m.north_m);
+    if (k > 0) {
+      const Eigen::Vector2d from(c.mission[k - 1].east_m, c.mission[k - 1].north_m);
+      const double leg_s = (at - from).norm() / m.speed_mps;
+      if (t_s + leg_s > w.config.duration_s) at = from + (w.config.duration_s - t_s) / leg_s * (at - from);
+      t_s += leg_s + m.hold_s;
+    }
+    add(at, m.agl_m);
+  }
+  for (const WaypointConfig& p : c.trajectory) {
+    const double until_s = std::min(p.t_s, w.config.duration_s);
+    const Eigen::Vector3d at = w.vehicles[v].route_M->X_NB(core::FromSeconds(until_s)).translation();
+    add(at.head<2>(), p.agl_m);
+    if (p.t_s >= w.config.duration_s) break;
+  }
+  return points;
 }
 
 }  // namespace
 
-Eigen::Isometry3d BodyPoseW(const VehicleInstance& v, core::Time t) {
-  // B is forward-right-down; the models are forward-left-up (a half turn about x).
-  Eigen::Isometry3d X_BF = Eigen::Isometry3d::Identity();
-  X_BF.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
-  return ToW(v.truth.X_NB(t) * X_BF);
-}
-
 SimulationScene::SimulationScene(const World& w)
     : world_(w), graph_(w.grid.get(), w.frame.origin_M(), w.meshes_M, Kinds(w)), cloud_sent_(w.vehicles.size(), 0),
-      paths_W_(w.vehicles.size()) {
-  // The camera frames the meshes and everywhere the vehicles go; a scene of
-  // neither frames the whole terrain.
+      paths_W_(w.vehicles.size()), X_WF_(w.vehicles.size(), Eigen::Isometry3d::Identity()) {
+  // The camera frames the meshes and everywhere the vehicles are meant to go;
+  // a scene of neither frames the whole terrain.
   Eigen::AlignedBox3d box;
   if (!w.meshes_M.empty()) {
     Eigen::Vector3d lo, hi;
@@ -50,9 +83,10 @@ SimulationScene::SimulationScene(const World& w)
     box.extend(lo);
     box.extend(hi);
   }
-  const core::Time end = core::FromSeconds(w.config.duration_s);
-  for (const VehicleInstance& v : w.vehicles) {
-    for (core::Time t = 0; t <= end; t += kPathStep) box.extend(BodyPoseW(v, t).translation());
+  for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
+    const std::vector<Eigen::Vector3d> route = RoutePointsW(w, v);
+    for (const Eigen::Vector3d& p : route) box.extend(p);
+    if (!route.empty()) X_WF_[v].translation() = route.front();  // until the first Update
   }
   if (box.isEmpty() || box.sizes().maxCoeff() < 1.0) {
     Eigen::Vector3d lo, hi;
@@ -69,10 +103,11 @@ void SimulationScene::Update(Simulation& sim, double voxel_period_s) {
   std::vector<render::VehiclePose> poses;
   std::vector<render::BeamFan> fans;
   for (std::size_t v = 0; v < world_.vehicles.size(); ++v) {
-    const VehicleInstance& vi = world_.vehicles[v];
+    const VehicleModel& vi = world_.vehicles[v];
+    const vehicles::Trajectory& truth = sim.truth(v);
     render::VehiclePose pose;
-    pose.X_WB = BodyPoseW(vi, t);
-    for (const LaserInstance& l : vi.lasers) pose.X_WL.push_back(ToW(vi.truth.X_NB(t) * l.mount.X_BL(t)));
+    pose.X_WB = X_WF_[v] = BodyPoseW(truth, t);
+    for (const LaserInstance& l : vi.lasers) pose.X_WL.push_back(ToW(truth.X_NB(t) * l.mount.X_BL(t)));
     poses.push_back(pose);
     for (const LatestScan& s : sim.latest_scans()[v]) {
       if (s.t_first < 0 || t - s.t_first > kBeamPersistence) continue;
@@ -94,7 +129,7 @@ void SimulationScene::Update(Simulation& sim, double voxel_period_s) {
 
   for (core::Time s = path_until_ + kPathStep; s <= t; s += kPathStep) {
     for (std::size_t v = 0; v < world_.vehicles.size(); ++v) {
-      paths_W_[v].push_back(BodyPoseW(world_.vehicles[v], s).translation().cast<float>());
+      paths_W_[v].push_back(BodyPoseW(sim.truth(v), s).translation().cast<float>());
     }
     path_until_ = s;
   }
@@ -129,19 +164,19 @@ std::string SimulationScene::HudText(const Simulation& sim, double real_time_fac
   return text;
 }
 
-render::CameraContext SimulationScene::Context(const render::CameraSpec& spec, double t_s) const {
+render::CameraContext SimulationScene::Context(const render::CameraSpec& spec) const {
   render::CameraContext c;
   c.focus_min_W = focus_min_W_;
   c.focus_max_W = focus_max_W_;
   c.origin_M = world_.frame.origin_M();
   if (spec.mode == render::CameraSpec::Mode::kFollow) {
     std::string names;
-    for (const VehicleInstance& v : world_.vehicles) {
-      names += (names.empty() ? "" : ", ") + v.name;
-      if (v.name != spec.vehicle) continue;
-      const Eigen::Isometry3d X_WB = BodyPoseW(v, core::FromSeconds(t_s));
-      c.vehicle_W = X_WB.translation();
-      const Eigen::Vector3d forward = X_WB.linear().col(0);
+    for (std::size_t v = 0; v < world_.vehicles.size(); ++v) {
+      const std::string& name = world_.vehicles[v].name;
+      names += (names.empty() ? "" : ", ") + name;
+      if (name != spec.vehicle) continue;
+      c.vehicle_W = X_WF_[v].translation();
+      const Eigen::Vector3d forward = X_WF_[v].linear().col(0);
       c.vehicle_yaw_rad = std::atan2(forward.y(), forward.x());
       return c;
     }

@@ -73,50 +73,6 @@ std::optional<Eigen::Isometry3d> RestingPose(const World& w, const VehicleConfig
   return X;
 }
 
-/// Dense truth samples from the scene's waypoints. A vehicle whose wheels leave
-/// the DEM is a runtime fault: it stops where it was and the fault is reported.
-vehicles::ScriptedTrajectory BuildTruth(World& w, const VehicleConfig& v) {
-  std::vector<vehicles::Waypoint> sparse;
-  for (std::size_t k = 0; k < v.trajectory.size(); ++k) {
-    const WaypointConfig& p = v.trajectory[k];
-    const std::string who = "vehicle '" + v.name + "': waypoint " + std::to_string(k);
-    const double ground = GroundOrThrow(*w.grid, p.east_m, p.north_m, who);
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() = core::RotationFromYawPitchRoll(p.yaw_rad, p.pitch_rad, p.roll_rad);
-    // Terrain followers carry agl in z; others fly straight lines between absolute heights.
-    const double up = v.follow_terrain ? p.agl_m : ground + p.agl_m;
-    X.translation() = Eigen::Vector3d(p.east_m, p.north_m, up);
-    sparse.push_back({core::FromSeconds(p.t_s), X});
-  }
-  // The route interpolates map positions (and attitudes); the samples below move it to N.
-  const vehicles::ScriptedTrajectory route(sparse);
-  const Time step = core::FromSeconds(1.0 / w.config.truth_rate_hz);
-  const Time end = core::FromSeconds(w.config.duration_s);
-  std::vector<vehicles::Waypoint> dense;
-  for (Time t = 0; t <= end + step - 1; t += step) {
-    const Time ts = std::min(t, end);
-    const Eigen::Isometry3d R = route.X_NB(ts);
-    const Eigen::Vector3d p = R.translation();
-    std::optional<Eigen::Isometry3d> X;
-    if (v.follow_terrain) {
-      X = RestingPose(w, v, p.x(), p.y(), p.z(), core::YawPitchRollFromRotation(R.linear())[0]);
-    } else if (w.grid->Contains(p.x(), p.y())) {
-      X = Eigen::Isometry3d::Identity();
-      X->linear() = R.linear();
-      X->translation() = w.frame.ToNav(p);
-    }
-    if (!X) {
-      w.faults.push_back({v.name, core::ToSeconds(ts), "left the DEM (or met a no-data hole) at map " +
-                                                           Position(p.x(), p.y()) + "; stopped there"});
-      break;
-    }
-    dense.push_back({ts, *X});
-    if (ts == end) break;
-  }
-  if (dense.empty()) throw InputError("vehicle '" + v.name + "': starts off the DEM");
-  return vehicles::ScriptedTrajectory(dense);
-}
-
 /// Latitude of a map point from its CRS (nullopt when the CRS is missing or not convertible).
 std::optional<double> LatitudeOf(const std::string& crs_wkt, const Eigen::Vector3d& p_M) {
   if (crs_wkt.empty()) return std::nullopt;
@@ -173,58 +129,89 @@ vehicles::QuadrotorParams QuadrotorFor(const VehicleConfig& v) {
   return p;
 }
 
-/// Drives and flies every vehicle with a mission through one Bullet world and
-/// gives each its truth at the physics rate; faults are reported, not thrown.
-void RunPhysics(World& w, const std::function<void(double)>& progress) {
-  std::vector<vehicles::VehicleSpec> specs;
-  std::vector<std::size_t> index;
+/// A scripted route as the scene gives it, in map coordinates, every waypoint
+/// checked to be on the DEM; z is the agl of a terrain follower, else the height.
+vehicles::Trajectory ScriptedRoute(const World& w, const VehicleConfig& v) {
+  std::vector<vehicles::Waypoint> sparse;
+  for (std::size_t k = 0; k < v.trajectory.size(); ++k) {
+    const WaypointConfig& p = v.trajectory[k];
+    const std::string who = "vehicle '" + v.name + "': waypoint " + std::to_string(k);
+    const double ground = GroundOrThrow(*w.grid, p.east_m, p.north_m, who);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = core::RotationFromYawPitchRoll(p.yaw_rad, p.pitch_rad, p.roll_rad);
+    // Terrain followers carry agl in z; others fly straight lines between absolute heights.
+    const double up = v.follow_terrain ? p.agl_m : ground + p.agl_m;
+    X.translation() = Eigen::Vector3d(p.east_m, p.north_m, up);
+    sparse.push_back({core::FromSeconds(p.t_s), X});
+  }
+  return vehicles::Trajectory(sparse);
+}
+
+/// The fleet's description of a vehicle with a mission, checked against the
+/// terrain: every waypoint on the DEM, and a UGV's start not too steep to rest on.
+vehicles::VehicleSpec MissionSpec(const World& w, const VehicleConfig& v) {
   const Eigen::Vector3d& o = w.frame.origin_M();
-  for (std::size_t k = 0; k < w.config.vehicles.size(); ++k) {
-    const VehicleConfig& v = w.config.vehicles[k];
-    if (v.mission.empty()) continue;
-    vehicles::VehicleSpec spec;
-    spec.name = v.name;
-    if (v.kind == "ugv") {
-      spec.params = UgvFor(v);
-    } else {
-      spec.params = QuadrotorFor(v);
-    }
-    for (std::size_t i = 0; i < v.mission.size(); ++i) {
-      const MissionWaypointConfig& m = v.mission[i];
-      GroundOrThrow(*w.grid, m.east_m, m.north_m, "vehicle '" + v.name + "': mission waypoint " + std::to_string(i));
-      spec.mission.push_back({Eigen::Vector2d(m.east_m - o.x(), m.north_m - o.y()), m.speed_mps, m.agl_m, m.hold_s});
-    }
-    // Start facing the first leg.
-    if (v.mission.size() > 1) {
-      spec.start_yaw_rad = std::atan2(v.mission[1].east_m - v.mission[0].east_m, v.mission[1].north_m - v.mission[0].north_m);
-    }
-    if (v.kind == "ugv") {
-      const double slope = vehicles::UgvStartSlopeDeg(vehicles::TerrainSurface(*w.grid, w.frame), spec);
-      if (slope > vehicles::kMaxUgvStartSlopeDeg) {
-        std::ostringstream m;
-        m.precision(1);
-        m << std::fixed << "vehicle '" << v.name << "': it cannot rest at its first mission waypoint: the ground under its"
-          << " wheels slopes " << slope << "° (at most " << vehicles::kMaxUgvStartSlopeDeg << "°); move the waypoint";
-        throw InputError(m.str());
-      }
-    }
-    specs.push_back(std::move(spec));
-    index.push_back(k);
+  vehicles::VehicleSpec spec;
+  spec.name = v.name;
+  if (v.kind == "ugv") {
+    spec.params = UgvFor(v);
+  } else {
+    spec.params = QuadrotorFor(v);
   }
-  if (specs.empty()) return;
-  vehicles::PhysicsWorld physics(*w.grid, w.frame, *w.planet, w.meshes_M);
-  std::vector<vehicles::VehicleRun> runs =
-      vehicles::SimulateMissions(physics, specs, w.config.duration_s, w.config.physics_rate_hz, progress);
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    VehicleInstance& vi = w.vehicles[index[i]];
-    for (const auto& f : runs[i].faults) w.faults.push_back({vi.name, f.t_s, f.what});
-    vi.truth = vehicles::ScriptedTrajectory(std::move(runs[i].truth));
-    vi.physics = std::move(runs[i]);
-    vi.physics->truth.clear();
+  for (std::size_t i = 0; i < v.mission.size(); ++i) {
+    const MissionWaypointConfig& m = v.mission[i];
+    GroundOrThrow(*w.grid, m.east_m, m.north_m, "vehicle '" + v.name + "': mission waypoint " + std::to_string(i));
+    spec.mission.push_back({Eigen::Vector2d(m.east_m - o.x(), m.north_m - o.y()), m.speed_mps, m.agl_m, m.hold_s});
   }
+  // Start facing the first leg.
+  if (v.mission.size() > 1) {
+    spec.start_yaw_rad = std::atan2(v.mission[1].east_m - v.mission[0].east_m, v.mission[1].north_m - v.mission[0].north_m);
+  }
+  if (v.kind == "ugv") {
+    const double slope = vehicles::UgvStartSlopeDeg(vehicles::TerrainSurface(*w.grid, w.frame), spec);
+    if (slope > vehicles::kMaxUgvStartSlopeDeg) {
+      std::ostringstream m;
+      m.precision(1);
+      m << std::fixed << "vehicle '" << v.name << "': it cannot rest at its first mission waypoint: the ground under its"
+        << " wheels slopes " << slope << "° (at most " << vehicles::kMaxUgvStartSlopeDeg << "°); move the waypoint";
+      throw InputError(m.str());
+    }
+  }
+  return spec;
 }
 
 }  // namespace
+
+vehicles::Trajectory ScriptedTruth(const World& w, std::size_t vehicle, std::vector<Fault>* faults) {
+  const VehicleConfig& v = w.config.vehicles[vehicle];
+  // The route interpolates map positions (and attitudes); the samples below move it to N.
+  const vehicles::Trajectory& route = *w.vehicles[vehicle].route_M;
+  const Time step = core::FromSeconds(1.0 / w.config.truth_rate_hz);
+  const Time end = core::FromSeconds(w.config.duration_s);
+  std::vector<vehicles::Waypoint> dense;
+  for (Time t = 0; t <= end + step - 1; t += step) {
+    const Time ts = std::min(t, end);
+    const Eigen::Isometry3d R = route.X_NB(ts);
+    const Eigen::Vector3d p = R.translation();
+    std::optional<Eigen::Isometry3d> X;
+    if (v.follow_terrain) {
+      X = RestingPose(w, v, p.x(), p.y(), p.z(), core::YawPitchRollFromRotation(R.linear())[0]);
+    } else if (w.grid->Contains(p.x(), p.y())) {
+      X = Eigen::Isometry3d::Identity();
+      X->linear() = R.linear();
+      X->translation() = w.frame.ToNav(p);
+    }
+    if (!X) {
+      faults->push_back({v.name, core::ToSeconds(ts), "left the DEM (or met a no-data hole) at map " +
+                                                           Position(p.x(), p.y()) + "; stopped there"});
+      break;
+    }
+    dense.push_back({ts, *X});
+    if (ts == end) break;
+  }
+  if (dense.empty()) throw InputError("vehicle '" + v.name + "': starts off the DEM");
+  return vehicles::Trajectory(dense);
+}
 
 terrain::HeightGrid BuildTerrain(const TerrainConfig& c, const std::function<void(double)>& progress) {
   if (c.dem_path.empty()) return terrain::GenerateTerrain(c.generate);
@@ -273,21 +260,17 @@ World BuildWorld(const SceneConfig& config, const StartupProgress& progress) {
   w.scene = std::make_unique<terrain::RayScene>(*w.grid, w.frame, w.meshes_M);
   lap("build");
   for (const VehicleConfig& v : config.vehicles) {
-    std::vector<LaserInstance> lasers;
-    for (const LaserConfig& l : v.lasers) lasers.push_back(MakeLaser(l));
-    // Vehicles with a mission get their truth from physics (RunPhysics, below).
-    VehicleInstance vi{v.name, v.kind,
-                       v.mission.empty() ? BuildTruth(w, v) : vehicles::ScriptedTrajectory({vehicles::Waypoint{}}),
-                       std::move(lasers), std::nullopt, std::nullopt, sensors::ReadoutClock(MakeClock(v.clock)),
-                       std::nullopt};
-    if (v.imu) vi.imu = MakeImu(*v.imu);
-    if (v.barometer) vi.barometer = MakeBarometer(*v.barometer, config.planet);
-    w.vehicles.push_back(std::move(vi));
+    VehicleModel m{v.name, v.kind, {}, std::nullopt, std::nullopt, MakeClock(v.clock), std::nullopt, std::nullopt};
+    for (const LaserConfig& l : v.lasers) m.lasers.push_back(MakeLaser(l));
+    if (v.imu) m.imu = MakeImu(*v.imu);
+    if (v.barometer) m.barometer = MakeBarometer(*v.barometer, config.planet);
+    if (v.mission.empty()) {
+      m.route_M = ScriptedRoute(w, v);
+    } else {
+      m.mission = MissionSpec(w, v);
+    }
+    w.vehicles.push_back(std::move(m));
   }
-  std::function<void(double)> physics_progress;
-  if (progress) physics_progress = [&](double sim_s) { progress("physics", sim_s, config.duration_s); };
-  RunPhysics(w, physics_progress);
-  lap("physics");
   return w;
 }
 

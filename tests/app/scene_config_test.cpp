@@ -53,7 +53,6 @@ TEST(SceneConfig, EveryShippedSceneLoadsAndBuilds) {
     const SceneConfig c = LoadScene(entry.path().string());
     const World w = BuildWorld(c);
     EXPECT_FALSE(w.vehicles.empty());
-    EXPECT_TRUE(w.faults.empty());
     ++count;
   }
   EXPECT_GE(count, 2);
@@ -83,17 +82,6 @@ TEST(SceneConfig, ProblemsNameFileLineAndKey) {
   EXPECT_NE(e.find("vehicle 'ugv': waypoint 0 at map (50.000, 10.000) is outside the DEM"), std::string::npos) << e;
   e = ErrorOf(Replace(kMinimal, "generate: {size_m: [20, 20], resolution_m: 0.5}", "dem: nowhere.tif"));
   EXPECT_NE(e.find("nowhere.tif: DEM file does not exist"), std::string::npos) << e;
-}
-
-TEST(SceneConfig, AVehicleThatDrivesOffTheDemIsAReportedFaultNotACrash) {
-  TempDir dir;
-  WriteFile(dir / "s.yaml", Replace(kMinimal, "trajectory: [{t_s: 0, east_north_m: [10, 10]}]",
-                                    "trajectory: [{t_s: 0, east_north_m: [10, 10]}, {t_s: 1, east_north_m: [19.9, 10]}]"));
-  const World w = BuildWorld(LoadScene(dir / "s.yaml"));
-  ASSERT_EQ(w.faults.size(), 1u);
-  EXPECT_EQ(w.faults[0].vehicle, "ugv");
-  EXPECT_NE(w.faults[0].what.find("left the DEM"), std::string::npos);
-  EXPECT_GT(w.faults[0].t_s, 0.9);
 }
 
 }  // namespace marssim::app

@@ -27,7 +27,8 @@ TEST(MarsDefaultScene, RunsAndWritesEveryOutput) {
   EXPECT_EQ(s["planet"], "mars");
   EXPECT_TRUE(s["faults"].empty());
   EXPECT_TRUE(s["saturation"].empty()) << s["saturation"].dump();
-  // Start-up is timed too, first: the terrain's load, the raycaster's build, the vehicles' physics.
+  // Start-up is timed too, first: the terrain's load and the raycaster's build;
+  // then the stepped phases, vehicle physics among them.
   {
     std::vector<std::string> phases;
     for (const auto& [phase, seconds] : s["wall_time_by_phase_s"].items()) {
@@ -35,9 +36,8 @@ TEST(MarsDefaultScene, RunsAndWritesEveryOutput) {
       phases.push_back(phase);
     }
     ASSERT_GE(phases.size(), 6u);
-    EXPECT_EQ(std::vector<std::string>(phases.begin(), phases.begin() + 3),
-              (std::vector<std::string>{"load", "build", "physics"}));
-    for (const char* p : {"lasers", "mapping", "writing"}) {
+    EXPECT_EQ(std::vector<std::string>(phases.begin(), phases.begin() + 2), (std::vector<std::string>{"load", "build"}));
+    for (const char* p : {"physics", "lasers", "mapping", "writing"}) {
       EXPECT_NE(std::find(phases.begin(), phases.end(), p), phases.end()) << p;
     }
   }

@@ -55,7 +55,7 @@ TEST(VwBusRender, EveryLayerChangesTheFrameWhereItIs) {
   scene.Update(sim);
   scene.graph().SetHud(scene.HudText(sim, 1.0), 960, 540);
   const render::CameraSpec camera = render::CameraSpec::Parse("604006,5792004,90:604020,5792020,81");
-  const render::View view = render::ViewAt(camera, scene.Context(camera, 6.0), 6.0, 960.0 / 540.0);
+  const render::View view = render::ViewAt(camera, scene.Context(camera), 6.0, 960.0 / 540.0);
   render::OffscreenRenderer renderer(960, 540);
   auto draw = [&](const LayerSet& layers) {
     scene.graph().SetLayers(layers);

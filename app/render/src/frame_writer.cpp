@@ -11,7 +11,7 @@ namespace marssim::render {
 
 FrameWriter::FrameWriter(const app::World& world, const FrameSpec& spec, const std::string& dir)
     : spec_(spec), dir_(dir), scene_(world), renderer_(spec.width, spec.height) {
-  scene_.Context(spec.camera, 0.0);  // refuses an unknown follow vehicle before any simulation
+  scene_.Context(spec.camera);  // refuses an unknown follow vehicle before any simulation
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw core::InputError(dir + ": cannot create the frame folder (" + ec.message() + ")");
@@ -25,7 +25,7 @@ void FrameWriter::Write(app::Simulation& sim) {
   // The run's real-time factor so far (so a frame's HUD is the one output that depends on the wall clock).
   scene_.graph().SetHud(scene_.HudText(sim, t_s / std::max(1e-9, sim.wall_s())), spec_.width, spec_.height);
   const double aspect = static_cast<double>(spec_.width) / spec_.height;
-  const View view = ViewAt(spec_.camera, scene_.Context(spec_.camera, t_s), t_s, aspect);
+  const View view = ViewAt(spec_.camera, scene_.Context(spec_.camera), t_s, aspect);
   const osg::ref_ptr<osg::Image> image = renderer_.Render(scene_.graph().root(), view);
   char name[64];
   std::snprintf(name, sizeof name, "frame_%04d_t%09.3f.png", count_, t_s);

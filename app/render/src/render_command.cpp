@@ -35,15 +35,13 @@ void RenderCommand(const RenderOptions& o) {
   const app::SceneConfig config = app::LoadScene(o.scene);
   const std::vector<core::Time> times = FrameTimes(spec, config.duration_s);  // before the costly world build
   const app::World world = app::BuildWorld(config);
-  for (const app::Fault& f : world.faults) {
-    std::cerr << "marssim: fault: vehicle '" << f.vehicle << "' at t = " << f.t_s << " s " << f.what << "\n";
-  }
   FrameWriter frames(world, spec, o.out);
   app::Simulation sim(world, "", o.progress);
   for (const core::Time t : times) {
     sim.AdvanceTo(t);
     frames.Write(sim);
   }
+  app::ReportFaults(sim);
   app::ProgressLine(o.progress).Done();
   std::printf("wrote %d frame(s) to %s (%.2f s drawing)\n", frames.frames_written(), o.out.c_str(),
               frames.render_wall_s());

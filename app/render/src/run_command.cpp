@@ -22,20 +22,13 @@ void RunCommand(const RunCommandOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   auto world_owner = std::make_unique<World>(BuildWorld(config, [&](const char* phase, double done, double total) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (std::string(phase) == "physics") {
-      progress.Update(phase, done, total, wall);
-    } else {
-      progress.Update(phase, 100.0 * done / total, 100.0, wall, "%");
-    }
+    progress.Update(phase, 100.0 * done / total, 100.0, wall, "%");
   }));
   const World& world = *world_owner;
   progress.Done();
   if (!world.latitude_known) {
     std::cerr << "marssim: warning: the terrain has no usable CRS: latitude 0 is assumed for the planet's rotation"
                  " (summary.json: latitude_from_crs false)\n";
-  }
-  for (const Fault& f : world.faults) {
-    std::cerr << "marssim: fault: vehicle '" << f.vehicle << "' at t = " << f.t_s << " s " << f.what << "\n";
   }
   RunOptions run;
   run.out_dir = o.out;
@@ -48,6 +41,7 @@ void RunCommand(const RunCommandOptions& o) {
   }
   auto sim = std::make_unique<Simulation>(world, run.out_dir, run.progress);
   RunSimulation(*sim, run);
+  ReportFaults(*sim);
   std::cout << "wrote " << o.out << " (scene " << config.name << ", seed " << config.seed;
   if (frames) std::cout << ", " << frames->frames_written() << " frames";
   std::cout << ")" << std::endl;

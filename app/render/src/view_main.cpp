@@ -162,7 +162,7 @@ int View(const ViewOptions& o) {
   }
   const app::World world = app::BuildWorld(config);
   app::SimulationScene scene(world);
-  const render::CameraContext context = scene.Context(camera, 0.0);
+  const render::CameraContext context = scene.Context(camera);
   for (std::size_t v = 0; v < world.vehicles.size(); ++v) {
     if (camera.mode == render::CameraSpec::Mode::kFollow && world.vehicles[v].name == camera.vehicle) {
       controls.follow = static_cast<int>(v);
@@ -201,7 +201,7 @@ int View(const ViewOptions& o) {
     scene.Update(sim, 1.0);
     scene.graph().SetHud(scene.HudText(sim, rate.rate()) + ControlsText(controls, world), width, height);
     if (controls.follow >= 0) {
-      orbit->setCenter(Osg(app::BodyPoseW(world.vehicles[static_cast<std::size_t>(controls.follow)], sim.time()).translation()));
+      orbit->setCenter(Osg(scene.vehicle_pose_W(static_cast<std::size_t>(controls.follow)).translation()));
     }
     if (controls.screenshot) {
       char name[64];

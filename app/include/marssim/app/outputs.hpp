@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "marssim/core/frames.hpp"
-#include "marssim/vehicles/scripted_trajectory.hpp"
+#include "marssim/vehicles/trajectory.hpp"
 
 namespace marssim::app {
 
@@ -64,7 +64,7 @@ class PlyStream {
 
 /// TUM trajectory format (`t x y z qx qy qz qw`, as evo reads it): position of B
 /// in map coordinates, orientation R_MB = R_MN·R_NB as a unit quaternion.
-void WriteTum(const std::string& path, const core::MapFrame& frame, const vehicles::ScriptedTrajectory& truth);
+void WriteTum(const std::string& path, const core::MapFrame& frame, const vehicles::Trajectory& truth);
 
 /// The colour of a vehicle kind in merged clouds (paper fig. 9: UGV red, UAV blue).
 std::array<std::uint8_t, 3> KindColour(const std::string& kind);

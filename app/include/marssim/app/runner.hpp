@@ -20,13 +20,17 @@ struct LatestScan {
 };
 
 /// The mutable state of one run of a world (MuJoCo's mjData; the World is its
-/// mjModel): the scans simulated so far, each vehicle's cloud sample and map, and the
-/// merged map. It advances in time so that viewers and frame writers can look
-/// at it between steps; how far it is stepped at a time does not change any output.
+/// mjModel): the vehicles' bodies and truth, their clocks, the scans simulated
+/// so far, each vehicle's cloud sample and map, and the merged map. Physics
+/// steps at the physics rate; the scans whose beams have all fired by then
+/// follow. It advances in time so that viewers and frame writers can look at it
+/// between steps; how far it is stepped at a time does not change any output.
 class Simulation {
  public:
   /// `out_dir` empty: nothing is written (a viewer); otherwise the sensor streams
   /// are written as scans are simulated and WriteOutputs() writes the rest.
+  /// Input errors that only the vehicles' start reveals (a scripted route off
+  /// the DEM, a quadrotor that cannot hover) are thrown before anything is written.
   Simulation(const World& world, const std::string& out_dir, bool progress);
   ~Simulation();
   Simulation(const Simulation&) = delete;
@@ -39,6 +43,10 @@ class Simulation {
   double wall_s() const;  // since construction
 
   const World& world() const;
+  /// Vehicle v's true pose X_NB, final up to time().
+  const vehicles::Trajectory& truth(std::size_t vehicle) const;
+  /// Runtime faults so far (vehicles that left the DEM, tipped over or stalled).
+  std::vector<Fault> faults() const;
   /// The vehicle's bounded cloud sample (evaluation.sample_*), append-only; the
   /// whole cloud streams to clouds/<vehicle>.ply and is not kept.
   const std::vector<Eigen::Vector3d>& cloud_N(std::size_t vehicle) const;
@@ -62,6 +70,9 @@ struct RunOptions {
   std::vector<core::Time> frame_times;
   std::function<void(Simulation&)> on_frame;
 };
+
+/// Prints each of the simulation's faults so far as one line on stderr.
+void ReportFaults(const Simulation& sim);
 
 /// Runs a world headless and writes every output of docs/outputs.md under
 /// out_dir. The seed is the world's (the CLI's --seed overrides the scene's).

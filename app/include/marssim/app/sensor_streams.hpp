@@ -13,7 +13,7 @@ namespace marssim::app {
 /// ω_IB_B = R_NBᵀ·ω_IN_N + ω_NB_B, f_B = R_NBᵀ·(a_N − g_N).
 class VehicleKinematics {
  public:
-  VehicleKinematics(const vehicles::ScriptedTrajectory& truth, const core::Planet& planet, double latitude_rad);
+  VehicleKinematics(const vehicles::Trajectory& truth, const core::Planet& planet, double latitude_rad);
   sensors::ImuKinematics At(core::Time t) const;
 
  private:
@@ -32,8 +32,11 @@ struct Saturation {
 };
 
 /// Writes OUT/sensors/<vehicle>/imu.csv and baro.csv for every vehicle that has
-/// those sensors; the first two columns are t_true_s and stamp_s. Returns every
-/// sensor that saturated, with its sample count and first and last times.
-std::vector<Saturation> WriteInertialStreams(const World& world, const std::filesystem::path& out_dir);
+/// those sensors, from its truth (`truth_NB[v]`) and stamped by its clock; the
+/// first two columns are t_true_s and stamp_s. Returns every sensor that
+/// saturated, with its sample count and first and last times.
+std::vector<Saturation> WriteInertialStreams(const World& world, const std::vector<const vehicles::Trajectory*>& truth_NB,
+                                             const std::vector<sensors::ReadoutClock>& clocks,
+                                             const std::filesystem::path& out_dir);
 
 }  // namespace marssim::app

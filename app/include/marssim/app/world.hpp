@@ -15,8 +15,8 @@
 #include "marssim/terrain/height_grid.hpp"
 #include "marssim/terrain/mesh.hpp"
 #include "marssim/terrain/ray_scene.hpp"
-#include "marssim/vehicles/fleet.hpp"
-#include "marssim/vehicles/scripted_trajectory.hpp"
+#include "marssim/vehicles/mission.hpp"
+#include "marssim/vehicles/trajectory.hpp"
 
 namespace marssim::app {
 
@@ -33,20 +33,25 @@ struct Fault {
   std::string what;
 };
 
-struct VehicleInstance {
+/// What is fixed about one vehicle: its sensors, their mounts and parameters,
+/// its clock's parameters, and its mission (or, through its scene config, its
+/// scripted route).
+struct VehicleModel {
   std::string name;
   std::string kind;
-  vehicles::ScriptedTrajectory truth;  // dense samples at the scene's truth rate
   std::vector<LaserInstance> lasers;
   std::optional<sensors::ImuConfig> imu;
   std::optional<sensors::BarometerConfig> barometer;
-  sensors::ReadoutClock clock{sensors::ReadoutClockConfig{}};
-  std::optional<vehicles::VehicleRun> physics;  // for vehicles with a mission: states and figures
+  sensors::ReadoutClockConfig clock;
+  std::optional<vehicles::VehicleSpec> mission;  // driven or flown by the fleet, or else:
+  /// the scripted route (scene key `trajectory`) in map coordinates, each
+  /// waypoint on the DEM; z is the agl of a terrain follower, else the height.
+  std::optional<vehicles::Trajectory> route_M;
 };
 
-/// The immutable model of a run (MuJoCo's mjModel): terrain, meshes, the ray
-/// scene, and each vehicle's truth trajectory and sensors. Runs read it and keep
-/// their mutable state elsewhere.
+/// The fixed model of a run (MuJoCo's mjModel): terrain, meshes, the ray scene
+/// and each vehicle's parameters. Everything that changes with time lives in
+/// the Simulation that steps it.
 struct World {
   SceneConfig config;
   const core::Planet* planet = nullptr;
@@ -54,13 +59,12 @@ struct World {
   std::unique_ptr<terrain::HeightGrid> grid;
   std::vector<terrain::TriangleMesh> meshes_M;  // placed, map coordinates
   std::unique_ptr<terrain::RayScene> scene;
-  std::vector<VehicleInstance> vehicles;
-  std::vector<Fault> faults;                    // found while building truth trajectories
+  std::vector<VehicleModel> vehicles;
   double latitude_rad = 0.0;                    // of the scene origin, from the map CRS
   bool latitude_known = false;
   /// Wall time of each start-up phase, in order: "load" (the terrain: read,
-  /// cropped, detailed), "build" (meshes and the raycaster) and "physics" (the
-  /// vehicles' truth). summary.json reports them first in wall_time_by_phase_s.
+  /// cropped, detailed) and "build" (meshes and the raycaster). summary.json
+  /// reports them first in wall_time_by_phase_s.
   std::vector<std::pair<std::string, double>> startup_phases_s;
 };
 
@@ -73,11 +77,16 @@ terrain::HeightGrid BuildTerrain(const TerrainConfig& config, const std::functio
 core::MapFrame FrameForGrid(const terrain::HeightGrid& grid);
 
 /// Builds the world; input problems (a waypoint or mesh outside the DEM, a bad
-/// mesh file) are InputErrors naming the vehicle or mesh.
-/// `progress` (optional) hears each start-up phase: ("load", fraction of the
-/// DEM read, 1) while the terrain loads, ("physics", simulated s, duration s)
-/// while vehicle physics runs.
+/// mesh file, a UGV that cannot rest where it starts) are InputErrors naming
+/// the vehicle or mesh. `progress` (optional) hears each start-up phase:
+/// ("load", fraction of the DEM read, 1) while the terrain loads.
 using StartupProgress = std::function<void(const char* phase, double done, double total)>;
 World BuildWorld(const SceneConfig& config, const StartupProgress& progress = nullptr);
+
+/// A scripted vehicle's truth along its route, sampled at the scene's truth
+/// rate: terrain followers rest on the ground under their wheels. A vehicle
+/// whose route leaves the DEM stops there; that is added to `faults`. An
+/// InputError when it starts off the DEM.
+vehicles::Trajectory ScriptedTruth(const World& world, std::size_t vehicle, std::vector<Fault>* faults);
 
 }  // namespace marssim::app

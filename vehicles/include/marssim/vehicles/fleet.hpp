@@ -12,7 +12,7 @@
 #include "marssim/vehicles/mission.hpp"
 #include "marssim/vehicles/physics_world.hpp"
 #include "marssim/vehicles/pilots.hpp"
-#include "marssim/vehicles/scripted_trajectory.hpp"
+#include "marssim/vehicles/trajectory.hpp"
 
 namespace marssim::vehicles {
 

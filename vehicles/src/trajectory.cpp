@@ -1,13 +1,14 @@
-#include "marssim/vehicles/scripted_trajectory.hpp"
+#include "marssim/vehicles/trajectory.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "marssim/core/error.hpp"
 #include "marssim/core/rotation.hpp"
 
 namespace marssim::vehicles {
 
-ScriptedTrajectory::ScriptedTrajectory(std::vector<Waypoint> waypoints) : waypoints_(std::move(waypoints)) {
+Trajectory::Trajectory(std::vector<Waypoint> waypoints) : waypoints_(std::move(waypoints)) {
   if (waypoints_.empty()) throw core::InputError("trajectory: needs at least one waypoint");
   for (std::size_t k = 1; k < waypoints_.size(); ++k) {
     if (waypoints_[k].t <= waypoints_[k - 1].t) {
@@ -17,7 +18,12 @@ ScriptedTrajectory::ScriptedTrajectory(std::vector<Waypoint> waypoints) : waypoi
   }
 }
 
-Eigen::Isometry3d ScriptedTrajectory::X_NB(core::Time t) const {
+void Trajectory::Append(const Waypoint& w) {
+  if (w.t <= end_time()) throw std::logic_error("Trajectory::Append: a pose must come later than the last one");
+  waypoints_.push_back(w);
+}
+
+Eigen::Isometry3d Trajectory::X_NB(core::Time t) const {
   if (t <= waypoints_.front().t) return waypoints_.front().X_NB;
   if (t >= waypoints_.back().t) return waypoints_.back().X_NB;
   const auto next = std::upper_bound(waypoints_.begin(), waypoints_.end(), t,
@@ -28,7 +34,7 @@ Eigen::Isometry3d ScriptedTrajectory::X_NB(core::Time t) const {
   return core::Interpolate(a.X_NB, b.X_NB, s);
 }
 
-double ScriptedTrajectory::PathLength() const {
+double Trajectory::PathLength() const {
   double length = 0.0;
   for (std::size_t k = 1; k < waypoints_.size(); ++k) {
     length += (waypoints_[k].X_NB.translation() - waypoints_[k - 1].X_NB.translation()).norm();

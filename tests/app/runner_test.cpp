@@ -1,0 +1,93 @@
+// The Simulation steps physics, then the scans whose beams have fired: truth is
+// final up to the time advanced to, how far it is advanced at a time changes
+// nothing, and a vehicle that leaves the DEM is a fault, not a crash.
+#include "marssim/app/runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include "marssim/app/scene_config.hpp"
+#include "test_support.hpp"
+
+namespace marssim::app {
+namespace {
+
+using marssim::testing::TempDir;
+using marssim::testing::WriteFile;
+
+/// A UGV with a mission beside a scripted one, on generated ground, for 2 s.
+const char* kTwoVehicles = R"(name: t
+planet: mars
+duration_s: 2
+terrain:
+  generate: {size_m: [30, 30], resolution_m: 0.2}
+vehicles:
+  - name: driven
+    kind: ugv
+    mission:
+      - {east_north_m: [10, 15]}
+      - {east_north_m: [20, 15], speed_mps: 0.5}
+    lasers: [{name: l, mount: turret, turret_period_s: 2}]
+  - name: scripted
+    kind: ugv
+    trajectory: [{t_s: 0, east_north_m: [10, 10]}, {t_s: 2, east_north_m: [11, 10]}]
+    lasers: [{name: l, mount: turret}]
+)";
+
+World Build(const TempDir& dir, const std::string& text) {
+  WriteFile(dir / "s.yaml", text);
+  return BuildWorld(LoadScene(dir / "s.yaml"));
+}
+
+}  // namespace
+
+TEST(Simulation, TruthIsSteppedAlongAndFinalUpToTheTimeAdvancedTo) {
+  TempDir dir;
+  const World w = Build(dir, kTwoVehicles);
+  Simulation sim(w, "", false);
+  EXPECT_EQ(sim.truth(0).end_time(), 0);  // the fleet has not stepped yet
+  EXPECT_EQ(sim.truth(1).end_time(), core::FromSeconds(2.0));  // a scripted route is known in advance
+  sim.AdvanceTo(core::FromSeconds(0.5));
+  EXPECT_GE(sim.truth(0).end_time(), core::FromSeconds(0.5));
+  EXPECT_LT(sim.truth(0).end_time(), core::FromSeconds(0.6));  // stepped to the scans of 0.5 s, not to the end
+  EXPECT_GT(sim.truth(0).X_NB(core::FromSeconds(0.5)).translation().norm(), 0.0);
+}
+
+TEST(Simulation, HowFarItIsAdvancedAtATimeChangesNothing) {
+  TempDir dir;
+  const World w = Build(dir, kTwoVehicles);
+  Simulation whole(w, "", false), steps(w, "", false);
+  whole.AdvanceTo(core::FromSeconds(2.0));
+  for (core::Time t = 0; t <= core::FromSeconds(2.0); t += core::FromSeconds(0.013)) steps.AdvanceTo(t);
+  steps.AdvanceTo(core::FromSeconds(2.0));
+  for (std::size_t v = 0; v < 2; ++v) {
+    ASSERT_EQ(whole.truth(v).waypoints().size(), steps.truth(v).waypoints().size()) << v;
+    for (std::size_t k = 0; k < whole.truth(v).waypoints().size(); ++k) {
+      ASSERT_TRUE(whole.truth(v).waypoints()[k].X_NB.matrix() == steps.truth(v).waypoints()[k].X_NB.matrix()) << k;
+    }
+    EXPECT_EQ(whole.cloud_N(v), steps.cloud_N(v)) << v;
+  }
+}
+
+TEST(Simulation, AVehicleThatDrivesOffTheDemIsAReportedFaultNotACrash) {
+  TempDir dir;
+  const World w = Build(dir, R"(name: t
+planet: mars
+duration_s: 1
+terrain:
+  generate: {size_m: [20, 20], resolution_m: 0.5}
+vehicles:
+  - name: ugv
+    kind: ugv
+    trajectory: [{t_s: 0, east_north_m: [10, 10]}, {t_s: 1, east_north_m: [19.9, 10]}]
+    lasers: [{name: l, mount: turret}]
+)");
+  Simulation sim(w, "", false);
+  sim.AdvanceTo(core::FromSeconds(1.0));
+  const std::vector<Fault> faults = sim.faults();
+  ASSERT_EQ(faults.size(), 1u);
+  EXPECT_EQ(faults[0].vehicle, "ugv");
+  EXPECT_NE(faults[0].what.find("left the DEM"), std::string::npos);
+  EXPECT_GT(faults[0].t_s, 0.9);
+}
+
+}  // namespace marssim::app

@@ -99,6 +99,9 @@ endforeach()
 foreach(t scene_config runner evaluation outputs cli bad_input_catalogue render_cli probe terrain_info sensor_commands)
   marssim_test(app_${t}_test SOURCES app/${t}_test.cpp LIBS marssim::app)
 endforeach()
+# Units private to the runner (app/src), tested through their own headers.
+marssim_test(app_inertial_sensors_test SOURCES app/inertial_sensors_test.cpp LIBS marssim::app)
+target_include_directories(app_inertial_sensors_test PRIVATE ${PROJECT_SOURCE_DIR}/app/src)
 # Rendering: pure parsers, then scene graphs drawn off-screen (no DISPLAY, Mesa's llvmpipe).
 add_library(marssim_image_support STATIC support/image_support.cpp)
 target_include_directories(marssim_image_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)

@@ -14,13 +14,14 @@
 
 #include "marssim/app/evaluation.hpp"
 #include "marssim/app/outputs.hpp"
-#include "marssim/app/sensor_streams.hpp"
 #include "marssim/core/error.hpp"
 #include "marssim/core/parallel.hpp"
 #include "marssim/core/rotation.hpp"
 #include "marssim/estimation/occupancy_mapper.hpp"
 #include "marssim/terrain/dem_io.hpp"
+#include "inertial_sensors.hpp"
 #include "scans.hpp"
+#include "sensor_recorder.hpp"
 #include "vehicle_motion.hpp"
 
 namespace marssim::app {
@@ -89,11 +90,16 @@ void MakeDirs(const std::string& out) {
 
 struct Simulation::State {
   explicit State(const World& world) : w(world), motion(world) {
-    for (const VehicleModel& v : world.vehicles) clocks.emplace_back(v.clock);
+    for (std::size_t v = 0; v < world.vehicles.size(); ++v) {
+      clocks.emplace_back(world.vehicles[v].clock);
+      inertial.emplace_back(world, v);
+    }
   }
   const World& w;
   VehicleMotion motion;
   std::vector<sensors::ReadoutClock> clocks;  // per vehicle
+  std::vector<InertialSensors> inertial;      // per vehicle
+  std::vector<std::unique_ptr<SensorRecorder>> recorders;  // per vehicle, with an output folder
   fs::path out;
   std::vector<ScanJob> jobs;
   std::size_t next_job = 0;
@@ -103,12 +109,16 @@ struct Simulation::State {
   std::vector<std::vector<LatestScan>> latest;
   // Map k < vehicles is that vehicle's own; the last one merges every scan.
   std::vector<estimation::OccupancyMapper> maps;
-  std::unique_ptr<ScanStreams> streams;
   std::unique_ptr<ProgressLine> progress;
   PhaseTimer timer;
   std::chrono::steady_clock::time_point wall_start = std::chrono::steady_clock::now();
 
   double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); }
+  /// Physics up to t, then the inertial samples whose truth is final by then.
+  void StepTo(Time t);
+  void Deliver(std::size_t vehicle, const comm::Delivery& d) {
+    if (!recorders.empty()) recorders[vehicle]->Consume(d);
+  }
   void SimulateChunk(std::size_t begin, std::size_t end);
   void Write();
   nlohmann::ordered_json Overlaps();
@@ -123,8 +133,8 @@ Simulation::Simulation(const World& w, const std::string& out_dir, bool progress
   if (!out_dir.empty()) {
     MakeDirs(out_dir);
     s_->out = out_dir;
-    s_->streams = std::make_unique<ScanStreams>(w, s_->out);
     for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
+      s_->recorders.push_back(std::make_unique<SensorRecorder>(w.vehicles[v], s_->out / "sensors" / w.vehicles[v].name));
       s_->gathered[v].cloud = std::make_unique<PlyStream>((s_->out / "clouds" / (w.vehicles[v].name + ".ply")).string(), w.frame);
     }
     s_->merged_cloud = std::make_unique<PlyStream>((s_->out / "clouds" / "merged.ply").string(), w.frame);
@@ -141,15 +151,24 @@ void Simulation::AdvanceTo(Time t) {
     const Time chunk_end = std::min(t, s.jobs[s.next_job].t_first + kChunk);
     std::size_t stop = s.next_job;
     while (stop < s.jobs.size() && s.jobs[stop].t_first < chunk_end) ++stop;
-    s.motion.AdvanceTo(s.jobs[stop - 1].t_first + kLongestScan);  // every beam of the chunk has fired
-    s.timer.Lap("physics");
+    s.StepTo(s.jobs[stop - 1].t_first + kLongestScan);  // every beam of the chunk has fired
     s.SimulateChunk(s.next_job, stop);
     s.next_job = stop;
     s.progress->Update("sim", core::ToSeconds(chunk_end), s.w.config.duration_s, s.wall());
   }
-  s.motion.AdvanceTo(t);
-  s.timer.Lap("physics");
+  s.StepTo(t);
   s.now = std::max(s.now, t);
+}
+
+void Simulation::State::StepTo(Time t) {
+  motion.AdvanceTo(t);
+  timer.Lap("physics");
+  if (recorders.empty()) return;  // nothing consumes inertial messages
+  const bool complete = t >= core::FromSeconds(w.config.duration_s);
+  for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
+    inertial[v].EmitUntil(motion.truth(v), complete, t, clocks[v], *recorders[v]);
+  }
+  timer.Lap("inertial sensors");
 }
 
 void Simulation::State::SimulateChunk(std::size_t begin, std::size_t end) {
@@ -157,7 +176,7 @@ void Simulation::State::SimulateChunk(std::size_t begin, std::size_t end) {
   std::vector<std::vector<float>> distances(end - begin);
   core::ParallelFor(results.size(), [&](std::size_t i) {
     results[i] = SimulateScan(w, motion.truth(jobs[begin + i].vehicle), clocks[jobs[begin + i].vehicle], jobs[begin + i]);
-    if (streams) distances[i] = SurfaceDistances(*w.scene, results[i].points_N, results[i].normals_N);
+    if (!recorders.empty()) distances[i] = SurfaceDistances(*w.scene, results[i].points_N, results[i].normals_N);
   });
   timer.Lap("lasers");
   // The ray casting of each scan is done once, in parallel over the scans; its
@@ -180,8 +199,11 @@ void Simulation::State::SimulateChunk(std::size_t begin, std::size_t end) {
     const ScanJob& job = jobs[begin + i];
     VehicleState& v = gathered[job.vehicle];
     ScanOutput& r = results[i];
-    if (streams) {
-      streams->Write(w, job, r);
+    if (!recorders.empty()) {
+      Deliver(job.vehicle, {comm::LaserSource(job.laser), job.t_first, r.scan});
+      if (w.vehicles[job.vehicle].lasers[job.laser].mount.is_turret()) {
+        Deliver(job.vehicle, {comm::LaserSource(job.laser), job.t_first, r.sync});
+      }
       const auto rgb = KindColour(w.vehicles[job.vehicle].kind);
       v.cloud->Append(r.points_N, rgb);
       merged_cloud->Append(r.points_N, rgb);
@@ -218,7 +240,9 @@ const std::vector<std::vector<LatestScan>>& Simulation::latest_scans() const { r
 const estimation::OccupancyMapper& Simulation::merged_map() const { return s_->maps.back(); }
 
 void Simulation::WriteOutputs() {
-  if (!s_->streams) throw std::logic_error("Simulation::WriteOutputs without an output folder");
+  if (s_->recorders.empty() && !s_->w.vehicles.empty()) {
+    throw std::logic_error("Simulation::WriteOutputs without an output folder");
+  }
   AdvanceTo(end());
   s_->progress->Done();
   s_->Write();
@@ -226,9 +250,11 @@ void Simulation::WriteOutputs() {
 
 void Simulation::State::Write() {
   timer.Lap("lasers");
-  std::vector<const vehicles::Trajectory*> truth;
-  for (std::size_t v = 0; v < w.vehicles.size(); ++v) truth.push_back(&motion.truth(v));
-  const std::vector<Saturation> saturation = WriteInertialStreams(w, truth, clocks, out);
+  recorders.clear();  // closes the sensor streams
+  std::vector<Saturation> saturation;
+  for (const InertialSensors& s : inertial) {
+    for (const Saturation& held : s.saturation()) saturation.push_back(held);
+  }
   timer.Lap("inertial sensors");
 
   nlohmann::ordered_json summary;

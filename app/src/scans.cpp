@@ -1,7 +1,6 @@
 #include "scans.hpp"
 
 #include <algorithm>
-#include <cstdio>
 
 #include "marssim/core/random.hpp"
 #include "marssim/estimation/scan_projection.hpp"
@@ -10,7 +9,6 @@ namespace marssim::app {
 namespace {
 
 using core::Time;
-namespace fs = std::filesystem;
 
 constexpr int kKnotsPerScan = 16;  // pose knots per scan; the pose between them is interpolated
 
@@ -72,49 +70,6 @@ ScanOutput SimulateScan(const World& w, const vehicles::Trajectory& truth_NB, co
   out.scan.stamp = clock.Stamp(job.t_first);
   out.sync = comm::TurretSync{out.scan.stamp, encoder, rate};
   return out;
-}
-
-ScanStreams::ScanStreams(const World& w, const fs::path& out) {
-  for (const VehicleModel& v : w.vehicles) {
-    const fs::path dir = out / "sensors" / v.name;
-    fs::create_directories(dir);
-    std::vector<OutputFile> lasers;
-    bool has_turret = false;
-    for (const LaserInstance& l : v.lasers) {
-      lasers.push_back(CreateOutputFile((dir / ("laser_" + l.name + ".csv")).string()));
-      std::fprintf(lasers.back().get(), "t_true_s,stamp_s,first_step");
-      for (int k = l.model.config().first_step; k <= l.model.config().last_step; ++k) {
-        std::fprintf(lasers.back().get(), ",r%d", k);
-      }
-      std::fprintf(lasers.back().get(), "\n");
-      has_turret |= l.mount.is_turret();
-    }
-    laser_files_.push_back(std::move(lasers));
-    turret_files_.emplace_back(nullptr, &std::fclose);
-    if (has_turret) {
-      turret_files_.back() = CreateOutputFile((dir / "turret.csv").string());
-      std::fprintf(turret_files_.back().get(), "t_true_s,stamp_s,laser,angle_rad,rate_radps\n");
-    }
-  }
-}
-
-void ScanStreams::Write(const World& w, const ScanJob& job, const ScanOutput& r) {
-  std::FILE* f = laser_files_[job.vehicle][job.laser].get();
-  // Ranges in metres; an empty field is no return, -1 is "too near" (an error code).
-  std::fprintf(f, "%.9f,%.9f,%d", core::ToSeconds(job.t_first), core::ToSeconds(r.scan.stamp), r.scan.first_step);
-  for (std::size_t k = 0; k < r.scan.size(); ++k) {
-    switch (r.scan.status[k]) {
-      case comm::BeamStatus::kOk: std::fprintf(f, ",%.3f", r.scan.range_m[k]); break;
-      case comm::BeamStatus::kNoReturn: std::fputs(",", f); break;
-      case comm::BeamStatus::kTooNear: std::fputs(",-1", f); break;
-    }
-  }
-  std::fputs("\n", f);
-  const LaserInstance& laser = w.vehicles[job.vehicle].lasers[job.laser];
-  if (laser.mount.is_turret()) {
-    std::fprintf(turret_files_[job.vehicle].get(), "%.9f,%.9f,%s,%.9f,%.9f\n", core::ToSeconds(job.t_first),
-                 core::ToSeconds(r.sync.stamp), laser.name.c_str(), r.sync.angle_rad, r.sync.rate_radps);
-  }
 }
 
 }  // namespace marssim::app

@@ -1,13 +1,10 @@
 #pragma once
-// Scans of a run: which ones to simulate, simulating one, and writing the
-// laser and turret streams. Private to the runner.
+// Scans of a run: which ones to simulate, and simulating one. Private to the runner.
 #include <Eigen/Core>
 
 #include <cstdint>
-#include <filesystem>
 #include <vector>
 
-#include "marssim/app/outputs.hpp"
 #include "marssim/app/world.hpp"
 #include "marssim/comm/laser_scan.hpp"
 
@@ -39,17 +36,5 @@ constexpr core::Time kLongestScan = sensors::kUtmScanPeriod;
 /// its clock; deterministic in (seed, vehicle, laser, index).
 ScanOutput SimulateScan(const World& w, const vehicles::Trajectory& truth, const sensors::ReadoutClock& clock,
                         const ScanJob& job);
-
-/// The laser and turret streams of every vehicle, written scan by scan
-/// (docs/outputs.md: OUT/sensors/<vehicle>/laser_<laser>.csv and turret.csv).
-class ScanStreams {
- public:
-  ScanStreams(const World& w, const std::filesystem::path& out);
-  void Write(const World& w, const ScanJob& job, const ScanOutput& r);  // r is job's scan
-
- private:
-  std::vector<std::vector<OutputFile>> laser_files_;
-  std::vector<OutputFile> turret_files_;
-};
 
 }  // namespace marssim::app

@@ -1,0 +1,134 @@
+#include "inertial_sensors.hpp"
+
+#include <algorithm>
+
+#include "marssim/core/atmosphere.hpp"
+
+namespace marssim::app {
+namespace {
+
+using core::Time;
+
+/// ω_NB_B between two attitudes dt apart: log(R_aᵀR_b)/dt.
+Eigen::Vector3d BodyRate(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b, double dt) {
+  const Eigen::AngleAxisd d(R_a.transpose() * R_b);
+  return d.axis() * d.angle() / dt;
+}
+
+void Note(Saturation& s, bool held, Time t) {
+  if (!held) return;
+  if (s.samples++ == 0) s.first_t_s = core::ToSeconds(t);
+  s.last_t_s = core::ToSeconds(t);
+}
+
+}  // namespace
+
+VehicleKinematics::VehicleKinematics(const core::Planet& planet, double latitude)
+    : w_IN_N_(planet.rotation_rate_radps * Eigen::Vector3d(std::cos(latitude), 0, -std::sin(latitude))),
+      g_N_(0, 0, planet.surface_gravity_mps2) {}
+
+void VehicleKinematics::Update(const vehicles::Trajectory& truth, bool complete) {
+  const auto& w = truth.waypoints();
+  complete_ = complete;
+  // Sample k differences poses k−1 and k+1: it is final once pose k+1 exists.
+  const std::size_t ready = complete ? w.size() : w.size() - 1;
+  for (std::size_t k = samples_.size(); k < ready; ++k) {
+    const std::size_t a = k == 0 ? 0 : k - 1, b = std::min(k + 1, w.size() - 1);
+    Sample s{w[k].t, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    const Eigen::Matrix3d& R = w[k].X_NB.linear();
+    Eigen::Vector3d a_N = Eigen::Vector3d::Zero(), w_NB_B = Eigen::Vector3d::Zero();
+    if (b > a) {
+      const double span = core::ToSeconds(w[b].t - w[a].t);
+      w_NB_B = R.transpose() * w[a].X_NB.linear() * BodyRate(w[a].X_NB.linear(), w[b].X_NB.linear(), span);
+      if (a < k && k < b) {
+        const double h1 = core::ToSeconds(w[k].t - w[a].t), h2 = core::ToSeconds(w[b].t - w[k].t);
+        const Eigen::Vector3d v1 = (w[k].X_NB.translation() - w[a].X_NB.translation()) / h1;
+        const Eigen::Vector3d v2 = (w[b].X_NB.translation() - w[k].X_NB.translation()) / h2;
+        a_N = (v2 - v1) / (0.5 * (h1 + h2));
+      }
+    }
+    s.w_IB_B = R.transpose() * w_IN_N_ + w_NB_B;
+    s.f_B = R.transpose() * (a_N - g_N_);
+    if (!samples_.empty()) {
+      Sample& p = samples_.back();
+      p.dw_IB_B = (s.w_IB_B - p.w_IB_B) / core::ToSeconds(s.t - p.t);
+    }
+    samples_.push_back(s);
+  }
+}
+
+bool VehicleKinematics::IsFinal(Time t) const {
+  // Between samples a and b, At reads a's angular acceleration, known once b is.
+  return complete_ || (!samples_.empty() && (t <= samples_.front().t || t < samples_.back().t));
+}
+
+sensors::ImuKinematics VehicleKinematics::At(Time t) const {
+  sensors::ImuKinematics q;
+  if (t <= samples_.front().t || samples_.size() == 1) {
+    q.w_IB_B = samples_.front().w_IB_B;
+    q.f_B = samples_.front().f_B;
+    return q;
+  }
+  if (t >= samples_.back().t) {
+    q.w_IB_B = samples_.back().w_IB_B;
+    q.f_B = samples_.back().f_B;
+    return q;
+  }
+  const auto next = std::upper_bound(samples_.begin(), samples_.end(), t,
+                                     [](Time v, const Sample& s) { return v < s.t; });
+  const Sample& b = *next;
+  const Sample& a = *(next - 1);
+  const double s = static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t);
+  q.w_IB_B = (1 - s) * a.w_IB_B + s * b.w_IB_B;
+  q.dw_IB_B = a.dw_IB_B;
+  q.f_B = (1 - s) * a.f_B + s * b.f_B;
+  return q;
+}
+
+InertialSensors::InertialSensors(const World& w, std::size_t v)
+    : w_(w), end_(core::FromSeconds(w.config.duration_s)), kinematics_(*w.planet, w.latitude_rad),
+      gyro_{w.vehicles[v].name, "gyro"}, accel_{w.vehicles[v].name, "accelerometer"},
+      held_{w.vehicles[v].name, "barometer"} {
+  const VehicleModel& m = w.vehicles[v];
+  if (m.imu) {
+    imu_.emplace(*m.imu, core::RandomStream::Derive(w.config.seed, m.name, "imu"));
+    next_imu_ = imu_->output_period();
+  }
+  if (m.barometer) baro_.emplace(*m.barometer, core::RandomStream::Derive(w.config.seed, m.name, "barometer"));
+}
+
+void InertialSensors::EmitUntil(const vehicles::Trajectory& truth, bool complete, Time until,
+                                const sensors::ReadoutClock& clock, comm::MessageSink& sink) {
+  until = std::min(until, end_);
+  if (imu_) {
+    kinematics_.Update(truth, complete);
+    for (; next_imu_ <= until && kinematics_.IsFinal(next_imu_); next_imu_ += imu_->output_period()) {
+      const sensors::ImuReading r = imu_->Sample(next_imu_, [&](Time ti) { return kinematics_.At(ti); });
+      Note(gyro_, r.gyro_saturated, next_imu_);
+      Note(accel_, r.accel_saturated, next_imu_);
+      const comm::Message m = comm::ImuSample{clock.Stamp(next_imu_), r.gyro_radps, r.accel_mps2};
+      sink.Consume({comm::kImuSource, next_imu_, m});
+    }
+  }
+  if (baro_) {
+    for (; next_baro_ <= until && (complete || next_baro_ <= truth.end_time()); next_baro_ += baro_->period()) {
+      // Altitude above the planet's datum: the map elevation of the body origin.
+      const double h = w_.frame.ToMap(truth.X_NB(next_baro_).translation()).z();
+      bool at_limit = false;
+      const double reading = baro_->Read(core::Atmosphere(*w_.planet, h).pressure_pa, &at_limit);
+      Note(held_, at_limit, next_baro_);
+      const comm::Message m = comm::BaroSample{clock.Stamp(next_baro_), reading};
+      sink.Consume({comm::kBarometerSource, next_baro_, m});
+    }
+  }
+}
+
+std::vector<Saturation> InertialSensors::saturation() const {
+  std::vector<Saturation> out;
+  for (const Saturation* s : {&gyro_, &accel_, &held_}) {
+    if (s->samples > 0) out.push_back(*s);
+  }
+  return out;
+}
+
+}  // namespace marssim::app

@@ -1,0 +1,66 @@
+#pragma once
+// A vehicle's IMU and barometer sampled as its truth grows, each sample
+// emitted as a message once the truth it reads is final. Private to the runner.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "marssim/app/world.hpp"
+#include "marssim/comm/message_sink.hpp"
+
+namespace marssim::app {
+
+/// What the inertial sensors of a vehicle feel, from its truth samples:
+/// angular rate and acceleration by central differences (linear in between),
+/// plus the planet's rotation at the scene's latitude and its gravity,
+/// ω_IB_B = R_NBᵀ·ω_IN_N + ω_NB_B, f_B = R_NBᵀ·(a_N − g_N). A sample needs the
+/// truth one step past it, so At(t) is final one truth step behind the truth.
+class VehicleKinematics {
+ public:
+  VehicleKinematics(const core::Planet& planet, double latitude_rad);
+  /// Takes in the truth's new samples; `complete`: it will not grow again.
+  void Update(const vehicles::Trajectory& truth, bool complete);
+  /// Whether At(t) no longer changes as the truth grows.
+  bool IsFinal(core::Time t) const;
+  sensors::ImuKinematics At(core::Time t) const;
+
+ private:
+  struct Sample {
+    core::Time t;
+    Eigen::Vector3d w_IB_B, dw_IB_B, f_B;
+  };
+  Eigen::Vector3d w_IN_N_, g_N_;
+  std::vector<Sample> samples_;
+  bool complete_ = false;
+};
+
+/// A sensor held at the end of its range during a run (summary.json: `saturation`).
+struct Saturation {
+  std::string vehicle, sensor;  // sensor: gyro, accelerometer or barometer
+  std::size_t samples = 0;
+  double first_t_s = 0.0, last_t_s = 0.0;
+};
+
+class InertialSensors {
+ public:
+  /// The IMU and barometer of vehicle `v` of `world` (either may be absent),
+  /// with their own random streams from the scene's seed.
+  InertialSensors(const World& world, std::size_t v);
+  /// Emits to `sink`, in time order, every IMU and barometer sample up to `t`
+  /// whose truth is final (`complete`: the truth is whole), stamped by `clock`.
+  void EmitUntil(const vehicles::Trajectory& truth, bool complete, core::Time t, const sensors::ReadoutClock& clock,
+                 comm::MessageSink& sink);
+  /// The sensors that saturated so far: gyro, accelerometer, barometer.
+  std::vector<Saturation> saturation() const;
+
+ private:
+  const World& w_;
+  core::Time end_;
+  VehicleKinematics kinematics_;
+  std::optional<sensors::Imu> imu_;
+  std::optional<sensors::Barometer> baro_;
+  core::Time next_imu_ = 0, next_baro_ = 0;
+  Saturation gyro_, accel_, held_;
+};
+
+}  // namespace marssim::app

@@ -153,10 +153,10 @@ LaserConfig LoadLaser(const YamlReader& r) {
     l.ypr_rad = Eigen::Vector3d(DegToRad(ypr[0]), DegToRad(ypr[1]), DegToRad(ypr[2]));
   }
   if (l.mount == "turret") {
-    l.turret_period_s = r.Real("turret_period_s", 4.0, 1.0, 40.0);
+    l.turret_period_s = r.Real("turret_period_s", l.turret_period_s, sensors::TurretConfig::kPeriod);
     l.turret_height_m = r.Real("turret_height_m", 0.2, 0.0, 10.0);
     l.turret_initial_angle_rad = DegToRad(r.Real("turret_initial_angle_deg", 0.0, -360, 360));
-    l.encoder_resolution_rad = DegToRad(r.Real("encoder_resolution_deg", 0.1, 1e-6, 10));
+    l.encoder_resolution_rad = DegToRad(r.Real("encoder_resolution_deg", core::RadToDeg(l.encoder_resolution_rad), 1e-6, 10));
   }
   auto& u = l.utm;
   u.min_range_m = r.Real("min_range_m", u.min_range_m, 0.023, 1000);
@@ -311,10 +311,11 @@ SceneConfig ReadScene(const YamlReader& r, const std::string& path) {
   for (const auto& v : r.Sequence("vehicles")) s.vehicles.push_back(LoadVehicle(v));
   if (r.Has("mapping")) {
     const YamlReader m = r.Map("mapping");
-    s.mapping.resolution_m = m.Real("resolution_m", s.mapping.resolution_m, 0.01, 10);
-    s.mapping.max_range_m = m.Real("max_range_m", s.mapping.max_range_m, 0.1, 1000);
-    s.mapping.prob_hit = m.Real("prob_hit", s.mapping.prob_hit, 0.51, 0.99);
-    s.mapping.prob_miss = m.Real("prob_miss", s.mapping.prob_miss, 0.01, 0.49);
+    using estimation::OccupancyMapConfig;
+    s.mapping.resolution_m = m.Real("resolution_m", s.mapping.resolution_m, OccupancyMapConfig::kResolution);
+    s.mapping.max_range_m = m.Real("max_range_m", s.mapping.max_range_m, OccupancyMapConfig::kMaxRange);
+    s.mapping.prob_hit = m.Real("prob_hit", s.mapping.prob_hit, OccupancyMapConfig::kProbHit);
+    s.mapping.prob_miss = m.Real("prob_miss", s.mapping.prob_miss, OccupancyMapConfig::kProbMiss);
     try {
       s.mapping.Validate();  // what the ranges above cannot say: max_range_m within one map tile's reach
     } catch (const core::InputError& e) {

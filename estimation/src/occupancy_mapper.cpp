@@ -15,6 +15,13 @@
 namespace marssim::estimation {
 namespace {
 
+/// A figure as the scene file would write it (%g).
+std::string Number(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
+}
+
 constexpr std::int64_t kHalfTile = kTileVoxels / 2;
 constexpr std::int64_t kKeyCentre = 1 << 15;  // OctoMap's tree_max_val: key of coordinate 0
 constexpr std::size_t kPointsPerThreadMin = 64;
@@ -45,15 +52,20 @@ void WriteTree(const octomap::OcTree& tree, const std::string& path) {
 
 void OccupancyMapConfig::Validate() const {
   auto fail = [](const std::string& what) { throw core::InputError("mapping: " + what); };
-  if (!(resolution_m >= 0.01 && resolution_m <= 10.0)) fail("resolution_m must be in [0.01, 10]");
-  if (!(max_range_m >= 0.1 && max_range_m <= 1000.0)) fail("max_range_m must be in [0.1, 1000]");
+  auto check = [&](const char* key, double value, const core::Interval& allowed) {
+    if (!allowed.Contains(value)) {
+      fail(std::string(key) + " must be in [" + Number(allowed.min) + ", " + Number(allowed.max) + "], got " + Number(value));
+    }
+  };
+  check("resolution_m", resolution_m, kResolution);
+  check("max_range_m", max_range_m, kMaxRange);
   const double reach = static_cast<double>(kTileReachVoxels) * resolution_m;
   if (max_range_m > reach) {
     fail("max_range_m " + std::to_string(max_range_m) + " exceeds what one OctoMap tile reaches at resolution_m " +
          std::to_string(resolution_m) + " (" + std::to_string(reach) + " m)");
   }
-  if (!(prob_hit >= 0.51 && prob_hit <= 0.99)) fail("prob_hit must be in [0.51, 0.99]");
-  if (!(prob_miss >= 0.01 && prob_miss <= 0.49)) fail("prob_miss must be in [0.01, 0.49]");
+  check("prob_hit", prob_hit, kProbHit);
+  check("prob_miss", prob_miss, kProbMiss);
   if (!(clamp_min > 0.0 && clamp_min < 0.5 && clamp_max > 0.5 && clamp_max < 1.0)) {
     fail("clamp_min must be in (0, 0.5) and clamp_max in (0.5, 1)");
   }

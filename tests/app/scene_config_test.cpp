@@ -135,3 +135,29 @@ TEST(SceneConfig, GeographicCrsForAGeneratedDemIsRefused) {
 }
 
 }  // namespace marssim::app
+
+namespace marssim::app {
+
+// Each allowed range is written once: the loader and the mapper's Validate()
+// refuse the same values.
+TEST(SceneConfig, TheMappingKeysAndTheMappersValidateAllowTheSameValues) {
+  using estimation::OccupancyMapConfig;
+  struct Key {
+    const char* name;
+    core::Interval allowed;
+    double OccupancyMapConfig::*field;
+  };
+  for (const Key& k : {Key{"prob_hit", OccupancyMapConfig::kProbHit, &OccupancyMapConfig::prob_hit},
+                       Key{"prob_miss", OccupancyMapConfig::kProbMiss, &OccupancyMapConfig::prob_miss},
+                       Key{"resolution_m", OccupancyMapConfig::kResolution, &OccupancyMapConfig::resolution_m}}) {
+    for (const double v : {k.allowed.min * 0.999, k.allowed.max * 1.001}) {
+      OccupancyMapConfig c;
+      c.*k.field = v;
+      EXPECT_THROW(c.Validate(), core::InputError) << k.name << " " << v;
+      const std::string e = ErrorOf(std::string(kMinimal) + "mapping: {" + k.name + ": " + std::to_string(v) + "}\n");
+      EXPECT_NE(e.find(std::string("mapping.") + k.name), std::string::npos) << e;
+    }
+  }
+}
+
+}  // namespace marssim::app

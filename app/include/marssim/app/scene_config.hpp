@@ -9,6 +9,7 @@
 
 #include "marssim/estimation/occupancy_mapper.hpp"
 #include "marssim/render/frame_spec.hpp"
+#include "marssim/sensors/laser_mount.hpp"
 #include "marssim/sensors/utm30lx.hpp"
 #include "marssim/terrain/procedural.hpp"
 
@@ -45,10 +46,10 @@ struct LaserConfig {
   std::string mount = "fixed";      // fixed | uav_vertical | turret
   Eigen::Vector3d p_B_m = Eigen::Vector3d::Zero();     // mount position in B
   Eigen::Vector3d ypr_rad = Eigen::Vector3d::Zero();   // fixed mount: R_BL = Rz·Ry·Rx
-  double turret_period_s = 4.0;
+  double turret_period_s = sensors::TurretConfig{}.period_s;
   double turret_height_m = 0.2;
   double turret_initial_angle_rad = 0.0;
-  double encoder_resolution_rad = 0.1 * 3.14159265358979323846 / 180.0;
+  double encoder_resolution_rad = sensors::TurretConfig{}.encoder_resolution_rad;
   sensors::Utm30lxConfig utm;
 };
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "marssim/core/interval.hpp"
+
 namespace marssim::core {
 
 /// Strict reader for one YAML mapping (Cartographer-style: every key must be
@@ -25,6 +27,9 @@ class YamlReader {
 
   double Real(const std::string& key, double lo, double hi) const;
   double Real(const std::string& key, double fallback, double lo, double hi) const;
+  double Real(const std::string& key, double fallback, const Interval& allowed) const {
+    return Real(key, fallback, allowed.min, allowed.max);
+  }
   std::int64_t Integer(const std::string& key, std::int64_t fallback, std::int64_t lo,
                        std::int64_t hi) const;
   std::string Text(const std::string& key) const;

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "marssim/core/interval.hpp"
+
 namespace octomap {
 class OcTree;
 }
@@ -22,8 +24,10 @@ struct OccupancyMapConfig {
   double prob_miss = 0.4;
   double clamp_min = 0.12;
   double clamp_max = 0.97;
-  /// InputError naming the bad field. The ranges are the scene loader's
-  /// (docs/scene-format.md, `mapping`); max_range_m must also stay inside one
+  // Allowed values, for Validate() and the scene loader (docs/scene-format.md, `mapping`).
+  static constexpr core::Interval kResolution{0.01, 10.0}, kMaxRange{0.1, 1000.0};
+  static constexpr core::Interval kProbHit{0.51, 0.99}, kProbMiss{0.01, 0.49};
+  /// InputError naming the bad field; max_range_m must also stay inside one
   /// tile's reach, kTileReachVoxels · resolution_m.
   void Validate() const;
 };

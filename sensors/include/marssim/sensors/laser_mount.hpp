@@ -1,6 +1,7 @@
 #pragma once
 #include <Eigen/Geometry>
 
+#include "marssim/core/interval.hpp"
 #include "marssim/core/time.hpp"
 
 namespace marssim::sensors {
@@ -12,7 +13,8 @@ namespace marssim::sensors {
 struct TurretConfig {
   Eigen::Isometry3d X_BT0 = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d X_TL = Eigen::Isometry3d::Identity();
-  double period_s = 4.0;               // seconds per revolution, 1..40 s
+  double period_s = 4.0;               // seconds per revolution, within kPeriod
+  static constexpr core::Interval kPeriod{1.0, 40.0};  // the turret motor's speed range
   double initial_angle_rad = 0.0;
   double encoder_resolution_rad = 0.1 * 3.14159265358979323846 / 180.0;
 };

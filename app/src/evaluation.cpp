@@ -227,4 +227,24 @@ ErrorStats CloudAgreement(const std::vector<Eigen::Vector3d>& a, const std::vect
   return s;
 }
 
+std::vector<CloudOverlap> CloudOverlaps(const std::vector<const CloudSample*>& samples, double radius_m,
+                                        int min_neighbours,
+                                        const std::function<void(std::size_t, std::size_t)>& progress) {
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  for (std::size_t a = 0; a < samples.size(); ++a) {
+    for (std::size_t b = a + 1; b < samples.size(); ++b) {
+      if (BoundsMeet(*samples[a], *samples[b], radius_m)) pairs.emplace_back(a, b);
+    }
+  }
+  std::vector<CloudOverlap> overlaps;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const auto [a, b] = pairs[k];
+    const auto parts = OverlappingParts(samples[a]->points(), samples[b]->points(), radius_m);
+    const ErrorStats s = CloudAgreement(parts[0], parts[1], radius_m, min_neighbours);
+    if (progress) progress(k + 1, pairs.size());
+    if (s.count > 0) overlaps.push_back({a, b, s});
+  }
+  return overlaps;
+}
+
 }  // namespace marssim::app

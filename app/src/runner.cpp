@@ -6,9 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <stdexcept>
 
@@ -16,12 +14,12 @@
 #include "marssim/app/outputs.hpp"
 #include "marssim/core/error.hpp"
 #include "marssim/core/parallel.hpp"
-#include "marssim/core/rotation.hpp"
 #include "marssim/estimation/occupancy_mapper.hpp"
 #include "marssim/terrain/dem_io.hpp"
 #include "inertial_sensors.hpp"
 #include "scans.hpp"
 #include "sensor_recorder.hpp"
+#include "summary.hpp"
 #include "vehicle_motion.hpp"
 
 namespace marssim::app {
@@ -41,29 +39,6 @@ struct VehicleState {
   StreamingErrorStats surface, on_terrain, on_meshes;
   std::size_t scans = 0, points = 0;
 };
-
-/// Wall time spent per phase, for summary.json.
-class PhaseTimer {
- public:
-  void Lap(const std::string& phase) {
-    const auto now = std::chrono::steady_clock::now();
-    seconds_[phase] += std::chrono::duration<double>(now - last_).count();
-    last_ = now;
-  }
-  nlohmann::ordered_json Json() const {
-    nlohmann::ordered_json j;
-    for (const auto& [phase, s] : seconds_) j[phase] = s;
-    return j;
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-  std::map<std::string, double> seconds_;
-};
-
-nlohmann::ordered_json StatsJson(const ErrorStats& s) {
-  return {{"count", s.count}, {"rms_m", s.rms_m}, {"mean_m", s.mean_m}, {"p95_m", s.p95_m}};
-}
 
 /// Wheel or rotor states of a physics vehicle at 100 Hz.
 void WriteStates(const std::string& path, const StateLog& log) {
@@ -121,7 +96,7 @@ struct Simulation::State {
   }
   void SimulateChunk(std::size_t begin, std::size_t end);
   void Write();
-  nlohmann::ordered_json Overlaps();
+  std::vector<CloudOverlap> Overlaps();
 };
 
 Simulation::Simulation(const World& w, const std::string& out_dir, bool progress) : s_(std::make_unique<State>(w)) {
@@ -257,16 +232,7 @@ void Simulation::State::Write() {
   }
   timer.Lap("inertial sensors");
 
-  nlohmann::ordered_json summary;
-  summary["scene"] = w.config.name;
-  summary["scene_file"] = w.config.file;
-  summary["seed"] = w.config.seed;
-  summary["planet"] = w.planet->name;
-  summary["map_crs"] = terrain::CrsName(w.grid->georef().crs_wkt);
-  const Eigen::Vector3d& o = w.frame.origin_M();
-  summary["octomap_origin_m"] = {o.x(), o.y(), o.z()};
-  summary["latitude_deg"] = core::RadToDeg(w.latitude_rad);
-  summary["latitude_from_crs"] = w.latitude_known;
+  nlohmann::ordered_json summary = SceneJson(w);
 
   nlohmann::ordered_json vehicles = nlohmann::ordered_json::array();
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
@@ -288,11 +254,7 @@ void Simulation::State::Write() {
     j["map_tiles"] = maps[v].tiles().size();
     j["evaluation_sample_points"] = s.sample.points().size();
     if (motion.has_mission(v)) {
-      const vehicles::MissionFigures f = motion.figures(v);
-      j["mission_complete"] = f.mission_complete;
-      j["cross_track_rms_m"] = f.cross_track_rms_m;
-      j["cross_track_max_m"] = f.cross_track_max_m;
-      j["energy_j"] = f.energy_j;
+      AddMissionJson(motion.figures(v), &j);
       WriteStates((out / "states" / (vi.name + ".csv")).string(), motion.states(v));
     }
     vehicles.push_back(j);
@@ -300,7 +262,7 @@ void Simulation::State::Write() {
   }
   summary["vehicles"] = vehicles;
   timer.Lap("writing");
-  summary["cloud_overlaps"] = Overlaps();
+  summary["cloud_overlaps"] = OverlapsJson(w, Overlaps());
   timer.Lap("evaluation");
 
   merged_cloud->Close();
@@ -314,57 +276,20 @@ void Simulation::State::Write() {
   }
 
   timer.Lap("writing");
-  nlohmann::ordered_json faults = nlohmann::ordered_json::array();
-  for (const Fault& f : motion.faults()) faults.push_back({{"vehicle", f.vehicle}, {"t_s", f.t_s}, {"what", f.what}});
-  summary["faults"] = faults;
-  nlohmann::ordered_json held = nlohmann::ordered_json::array();
-  for (const Saturation& s : saturation) {
-    held.push_back({{"vehicle", s.vehicle}, {"sensor", s.sensor}, {"samples", s.samples}, {"first_t_s", s.first_t_s},
-                    {"last_t_s", s.last_t_s}});
-  }
-  summary["saturation"] = held;
-  summary["sim_time_s"] = w.config.duration_s;
-  summary["wall_time_s"] = wall();
-  summary["real_time_factor"] = w.config.duration_s / std::max(1e-9, wall());
-  nlohmann::ordered_json phases;
-  for (const auto& [phase, s] : w.startup_phases_s) phases[phase] = s;
-  const nlohmann::ordered_json stepped = timer.Json();
-  for (const auto& [phase, s] : stepped.items()) phases[phase] = s;
-  summary["wall_time_by_phase_s"] = phases;
-  // Last, and atomically: a folder without summary.json is visibly incomplete.
-  const fs::path tmp = out / "summary.json.partial";
-  {
-    std::ofstream f(tmp.string());
-    f << summary.dump(2) << "\n";
-    if (!f.flush()) throw core::InputError(tmp.string() + ": cannot write");
-  }
-  fs::rename(tmp, out / "summary.json");
+  summary["faults"] = FaultsJson(motion.faults());
+  summary["saturation"] = SaturationJson(saturation);
+  AddTimingJson(w, timer, wall(), &summary);
+  WriteSummary(out, summary);
 }
 
-nlohmann::ordered_json Simulation::State::Overlaps() {
+std::vector<CloudOverlap> Simulation::State::Overlaps() {
   const EvaluationConfig& e = w.config.evaluation;
-  nlohmann::ordered_json overlaps = nlohmann::ordered_json::array();
-  if (!e.cloud_overlap) return overlaps;
-  std::vector<std::pair<std::size_t, std::size_t>> pairs;
-  for (std::size_t a = 0; a < w.vehicles.size(); ++a) {
-    for (std::size_t b = a + 1; b < w.vehicles.size(); ++b) {
-      if (BoundsMeet(gathered[a].sample, gathered[b].sample, e.overlap_radius_m)) pairs.emplace_back(a, b);
-    }
-  }
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const auto [a, b] = pairs[k];
-    const auto parts = OverlappingParts(gathered[a].sample.points(), gathered[b].sample.points(), e.overlap_radius_m);
-    const ErrorStats s = CloudAgreement(parts[0], parts[1], e.overlap_radius_m, e.overlap_min_neighbours);
-    progress->Update("evaluation", static_cast<double>(k + 1), static_cast<double>(pairs.size()), wall(), "pairs");
-    if (s.count == 0) continue;
-    overlaps.push_back({{"a", w.vehicles[a].name},
-                        {"b", w.vehicles[b].name},
-                        {"radius_m", e.overlap_radius_m},
-                        {"points", s.count},
-                        {"rms_m", s.rms_m},
-                        {"p95_m", s.p95_m}});
-  }
-  return overlaps;
+  if (!e.cloud_overlap) return {};
+  std::vector<const CloudSample*> samples;
+  for (const VehicleState& v : gathered) samples.push_back(&v.sample);
+  return CloudOverlaps(samples, e.overlap_radius_m, e.overlap_min_neighbours, [&](std::size_t done, std::size_t total) {
+    progress->Update("evaluation", static_cast<double>(done), static_cast<double>(total), wall(), "pairs");
+  });
 }
 
 void ReportFaults(const Simulation& sim) {

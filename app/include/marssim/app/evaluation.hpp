@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
@@ -86,5 +87,19 @@ std::array<std::vector<Eigen::Vector3d>, 2> OverlappingParts(const std::vector<E
 /// to a. Local-plane distances are not inflated by the clouds' sampling density.
 ErrorStats CloudAgreement(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
                           double radius_m, int min_neighbours);
+
+/// The agreement of clouds a and b (indices into the samples given) where they overlap.
+struct CloudOverlap {
+  std::size_t a, b;
+  ErrorStats stats;
+};
+
+/// CloudAgreement over every pair of cloud samples whose bounds meet
+/// (BoundsMeet first, so far-apart members cost nothing), in pair order;
+/// pairs with no overlapping points are left out. `progress` (optional)
+/// hears (pairs done, pairs to compare).
+std::vector<CloudOverlap> CloudOverlaps(const std::vector<const CloudSample*>& samples, double radius_m,
+                                        int min_neighbours,
+                                        const std::function<void(std::size_t done, std::size_t total)>& progress = nullptr);
 
 }  // namespace marssim::app

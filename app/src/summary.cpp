@@ -1,0 +1,91 @@
+#include "summary.hpp"
+
+#include <algorithm>
+#include <fstream>
+
+#include "marssim/core/error.hpp"
+#include "marssim/core/rotation.hpp"
+#include "marssim/terrain/dem_io.hpp"
+
+namespace marssim::app {
+
+void PhaseTimer::Lap(const std::string& phase) {
+  const auto now = std::chrono::steady_clock::now();
+  seconds_[phase] += std::chrono::duration<double>(now - last_).count();
+  last_ = now;
+}
+
+nlohmann::ordered_json SceneJson(const World& w) {
+  nlohmann::ordered_json j;
+  j["scene"] = w.config.name;
+  j["scene_file"] = w.config.file;
+  j["seed"] = w.config.seed;
+  j["planet"] = w.planet->name;
+  j["map_crs"] = terrain::CrsName(w.grid->georef().crs_wkt);
+  const Eigen::Vector3d& o = w.frame.origin_M();
+  j["octomap_origin_m"] = {o.x(), o.y(), o.z()};
+  j["latitude_deg"] = core::RadToDeg(w.latitude_rad);
+  j["latitude_from_crs"] = w.latitude_known;
+  return j;
+}
+
+nlohmann::ordered_json StatsJson(const ErrorStats& s) {
+  return {{"count", s.count}, {"rms_m", s.rms_m}, {"mean_m", s.mean_m}, {"p95_m", s.p95_m}};
+}
+
+void AddMissionJson(const vehicles::MissionFigures& f, nlohmann::ordered_json* j) {
+  (*j)["mission_complete"] = f.mission_complete;
+  (*j)["cross_track_rms_m"] = f.cross_track_rms_m;
+  (*j)["cross_track_max_m"] = f.cross_track_max_m;
+  (*j)["energy_j"] = f.energy_j;
+}
+
+nlohmann::ordered_json OverlapsJson(const World& w, const std::vector<CloudOverlap>& overlaps) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
+  for (const CloudOverlap& o : overlaps) {
+    j.push_back({{"a", w.vehicles[o.a].name},
+                 {"b", w.vehicles[o.b].name},
+                 {"radius_m", w.config.evaluation.overlap_radius_m},
+                 {"points", o.stats.count},
+                 {"rms_m", o.stats.rms_m},
+                 {"p95_m", o.stats.p95_m}});
+  }
+  return j;
+}
+
+nlohmann::ordered_json FaultsJson(const std::vector<Fault>& faults) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
+  for (const Fault& f : faults) j.push_back({{"vehicle", f.vehicle}, {"t_s", f.t_s}, {"what", f.what}});
+  return j;
+}
+
+nlohmann::ordered_json SaturationJson(const std::vector<Saturation>& saturation) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
+  for (const Saturation& s : saturation) {
+    j.push_back({{"vehicle", s.vehicle}, {"sensor", s.sensor}, {"samples", s.samples}, {"first_t_s", s.first_t_s},
+                 {"last_t_s", s.last_t_s}});
+  }
+  return j;
+}
+
+void AddTimingJson(const World& w, const PhaseTimer& timer, double wall_s, nlohmann::ordered_json* summary) {
+  (*summary)["sim_time_s"] = w.config.duration_s;
+  (*summary)["wall_time_s"] = wall_s;
+  (*summary)["real_time_factor"] = w.config.duration_s / std::max(1e-9, wall_s);
+  nlohmann::ordered_json phases;
+  for (const auto& [phase, s] : w.startup_phases_s) phases[phase] = s;
+  for (const auto& [phase, s] : timer.seconds()) phases[phase] = s;
+  (*summary)["wall_time_by_phase_s"] = phases;
+}
+
+void WriteSummary(const std::filesystem::path& out, const nlohmann::ordered_json& summary) {
+  const std::filesystem::path tmp = out / "summary.json.partial";
+  {
+    std::ofstream f(tmp.string());
+    f << summary.dump(2) << "\n";
+    if (!f.flush()) throw core::InputError(tmp.string() + ": cannot write");
+  }
+  std::filesystem::rename(tmp, out / "summary.json");
+}
+
+}  // namespace marssim::app

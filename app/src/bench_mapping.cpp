@@ -34,8 +34,8 @@ struct RecordedScan {
 /// revolution, 0.5 m/s) or a UAV's vertical mount (10 m up, 2 m/s).
 std::vector<RecordedScan> Record(const terrain::RayScene& scene, const terrain::HeightGrid& grid,
                                  const core::MapFrame& frame, bool turret, double seconds) {
-  const sensors::LaserMount mount = turret ? sensors::LaserMount::Turret(sensors::UgvTurret({0, 0, -0.2}, 0.25, 4.0))
-                                           : sensors::LaserMount::Fixed(sensors::UavVerticalMount({0, 0, 0.1}));
+  const sensors::LaserMount mount = turret ? sensors::LaserMount::Turret(comm::UgvTurret({0, 0, -0.2}, 0.25), sensors::TurretMotion{4.0})
+                                           : sensors::LaserMount::Fixed(comm::UavVerticalMount({0, 0, 0.1}));
   sensors::Utm30lxConfig config;
   const sensors::Utm30lx laser(config);
   const double speed = turret ? 0.5 : 2.0, height = turret ? 0.5 : 10.0;

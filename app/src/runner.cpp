@@ -147,7 +147,7 @@ void Simulation::State::StepTo(Time t) {
 }
 
 void Simulation::State::SimulateChunk(std::size_t begin, std::size_t end) {
-  std::vector<ScanOutput> results(end - begin);
+  std::vector<SimulatedScan> results(end - begin);
   std::vector<std::vector<float>> distances(end - begin);
   core::ParallelFor(results.size(), [&](std::size_t i) {
     results[i] = SimulateScan(w, motion.truth(jobs[begin + i].vehicle), clocks[jobs[begin + i].vehicle], jobs[begin + i]);
@@ -173,12 +173,10 @@ void Simulation::State::SimulateChunk(std::size_t begin, std::size_t end) {
   for (std::size_t i = 0; i < results.size(); ++i) {
     const ScanJob& job = jobs[begin + i];
     VehicleState& v = gathered[job.vehicle];
-    ScanOutput& r = results[i];
+    SimulatedScan& r = results[i];
     if (!recorders.empty()) {
       Deliver(job.vehicle, {comm::LaserSource(job.laser), job.t_first, r.scan});
-      if (w.vehicles[job.vehicle].lasers[job.laser].mount.is_turret()) {
-        Deliver(job.vehicle, {comm::LaserSource(job.laser), job.t_first, r.sync});
-      }
+      if (r.sync) Deliver(job.vehicle, {comm::LaserSource(job.laser), job.t_first, *r.sync});
       const auto rgb = KindColour(w.vehicles[job.vehicle].kind);
       v.cloud->Append(r.points_N, rgb);
       merged_cloud->Append(r.points_N, rgb);

@@ -33,7 +33,7 @@ std::vector<ScanJob> PlanScans(const World& w) {
   return jobs;
 }
 
-ScanOutput SimulateScan(const World& w, const vehicles::Trajectory& truth_NB, const sensors::ReadoutClock& clock,
+SimulatedScan SimulateScan(const World& w, const vehicles::Trajectory& truth_NB, const sensors::ReadoutClock& clock,
                         const ScanJob& job) {
   const VehicleModel& vehicle = w.vehicles[job.vehicle];
   const LaserInstance& laser = vehicle.lasers[job.laser];
@@ -48,27 +48,25 @@ ScanOutput SimulateScan(const World& w, const vehicles::Trajectory& truth_NB, co
   sensors::ScanTruth scan_truth;
   laser.model.Simulate(*w.scene, truth, job.t_first, rng, rays, &scan, &scan_truth);
 
-  // The vehicle's view: the encoder angle latched at the scan's sync pulse,
-  // advanced at the nominal turret rate.
-  const double encoder = laser.mount.EncoderAngle(job.t_first);
-  const double rate = laser.mount.turret_rate_radps();
-  // (A fixed mount has no encoder: its view is the truth track itself.)
-  const core::PoseTrack belief =
-      !laser.mount.is_turret() ? truth : core::PoseTrack::Sample(job.t_first, dt, kKnotsPerScan, [&](Time t) {
-        return truth_NB.X_NB(t) * laser.mount.X_BL_AtAngle(encoder + rate * core::ToSeconds(t - job.t_first));
-      });
-  ScanOutput out;
-  estimation::ProjectScan(scan, belief, &out.points_N);
+  SimulatedScan out;
+  if (laser.mount.is_turret()) {
+    out.sync = comm::TurretSync{job.t_first, laser.mount.EncoderAngle(job.t_first), laser.mount.turret_rate_radps()};
+  }
+  // The reference: the vehicle's own reconstruction, in truth time on the true poses.
+  const core::PoseTrack reference =
+      estimation::LaserTrack(laser.mount.geometry(), out.sync ? &*out.sync : nullptr, job.t_first, span, kKnotsPerScan,
+                             [&](Time t) { return truth_NB.X_NB(t); });
+  estimation::ProjectScan(scan, reference, &out.points_N);
   for (std::size_t k = 0; k < scan.size(); ++k) {
     if (scan.status[k] != comm::BeamStatus::kOk) continue;
     out.normals_N.push_back(scan_truth.normal_N[k]);
     out.surfaces.push_back(scan_truth.surface[k]);
   }
-  out.origin_N = belief.At(job.t_first + span / 2).translation();
-  // The vehicle sees readout-unit stamps only; the projection above used truth time.
+  out.origin_N = reference.At(job.t_first + span / 2).translation();
+  // The vehicle sees readout-unit stamps only; the reference above used truth time.
   out.scan = std::move(scan);
   out.scan.stamp = clock.Stamp(job.t_first);
-  out.sync = comm::TurretSync{out.scan.stamp, encoder, rate};
+  if (out.sync) out.sync->stamp = out.scan.stamp;
   return out;
 }
 

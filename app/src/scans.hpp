@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "marssim/app/world.hpp"
@@ -16,15 +17,19 @@ struct ScanJob {
   core::Time t_first;
 };
 
-/// What one scan gives the evaluators and the map: points from the vehicle's
-/// view (its pose belief — truth for now — and its encoder), plus the truth normals.
-struct ScanOutput {
-  comm::LaserScan scan;      // as the vehicle receives it: readout-unit stamps
-  comm::TurretSync sync;     // the turret encoder at the scan's sync pulse
+/// One simulated scan, in two parts by who may read them.
+struct SimulatedScan {
+  // The messages the vehicle receives, with readout-unit stamps.
+  comm::LaserScan scan;
+  std::optional<comm::TurretSync> sync;  // a turret's encoder at the scan's sync pulse
+  // The truth-pose reference, for the reference clouds and maps and the
+  // evaluators: each valid beam placed as the vehicle places it
+  // (estimation::LaserTrack, from the messages) but on the body's true poses,
+  // and the true surface it hit.
   std::vector<Eigen::Vector3d> points_N;
+  Eigen::Vector3d origin_N = Eigen::Vector3d::Zero();  // the laser at mid-scan
   std::vector<Eigen::Vector3f> normals_N;
   std::vector<std::uint32_t> surfaces;
-  Eigen::Vector3d origin_N = Eigen::Vector3d::Zero();
 };
 
 /// Every scan of every laser that ends within the scene, in order of start time.
@@ -34,7 +39,7 @@ std::vector<ScanJob> PlanScans(const World& w);
 constexpr core::Time kLongestScan = sensors::kUtmScanPeriod;
 /// One scan, each beam at its firing time from the vehicle's truth, stamped by
 /// its clock; deterministic in (seed, vehicle, laser, index).
-ScanOutput SimulateScan(const World& w, const vehicles::Trajectory& truth, const sensors::ReadoutClock& clock,
+SimulatedScan SimulateScan(const World& w, const vehicles::Trajectory& truth, const sensors::ReadoutClock& clock,
                         const ScanJob& job);
 
 }  // namespace marssim::app

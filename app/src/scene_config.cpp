@@ -153,7 +153,7 @@ LaserConfig LoadLaser(const YamlReader& r) {
     l.ypr_rad = Eigen::Vector3d(DegToRad(ypr[0]), DegToRad(ypr[1]), DegToRad(ypr[2]));
   }
   if (l.mount == "turret") {
-    l.turret_period_s = r.Real("turret_period_s", l.turret_period_s, sensors::TurretConfig::kPeriod);
+    l.turret_period_s = r.Real("turret_period_s", l.turret_period_s, sensors::TurretMotion::kPeriod);
     l.turret_height_m = r.Real("turret_height_m", 0.2, 0.0, 10.0);
     l.turret_initial_angle_rad = DegToRad(r.Real("turret_initial_angle_deg", 0.0, -360, 360));
     l.encoder_resolution_rad = DegToRad(r.Real("encoder_resolution_deg", core::RadToDeg(l.encoder_resolution_rad), 1e-6, 10));

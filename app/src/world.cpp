@@ -33,12 +33,11 @@ double GroundOrThrow(const terrain::HeightGrid& grid, double e, double n, const 
 LaserInstance MakeLaser(const LaserConfig& c) {
   sensors::LaserMount mount = sensors::LaserMount::Fixed(Eigen::Isometry3d::Identity());
   if (c.mount == "uav_vertical") {
-    mount = sensors::LaserMount::Fixed(sensors::UavVerticalMount(c.p_B_m));
+    mount = sensors::LaserMount::Fixed(comm::UavVerticalMount(c.p_B_m));
   } else if (c.mount == "turret") {
-    sensors::TurretConfig t = sensors::UgvTurret(c.p_B_m, c.turret_height_m, c.turret_period_s);
-    t.initial_angle_rad = c.turret_initial_angle_rad;
-    t.encoder_resolution_rad = c.encoder_resolution_rad;
-    mount = sensors::LaserMount::Turret(t);
+    comm::LaserMountGeometry g = comm::UgvTurret(c.p_B_m, c.turret_height_m);
+    g.encoder_resolution_rad = c.encoder_resolution_rad;
+    mount = sensors::LaserMount::Turret(g, sensors::TurretMotion{c.turret_period_s, c.turret_initial_angle_rad});
   } else {
     Eigen::Isometry3d X_BL = Eigen::Isometry3d::Identity();
     X_BL.linear() = core::RotationFromYawPitchRoll(c.ypr_rad[0], c.ypr_rad[1], c.ypr_rad[2]);

@@ -1,5 +1,6 @@
 #include "marssim/estimation/scan_projection.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace marssim::estimation {
@@ -16,6 +17,17 @@ void ProjectScan(const comm::LaserScan& scan, const core::PoseTrack& X_AL,
     points_A->push_back(p + r * (std::cos(a) * R.col(0) + std::sin(a) * R.col(1)));
     if (origins_A) origins_A->push_back(p);
   }
+}
+
+core::PoseTrack LaserTrack(const comm::LaserMountGeometry& mount, const comm::TurretSync* sync, core::Time t0,
+                           core::Time span, int knots, const std::function<Eigen::Isometry3d(core::Time)>& X_AB) {
+  const core::Time dt = std::max<core::Time>(1, span / knots);
+  if (!mount.turret || sync == nullptr) {
+    return core::PoseTrack::Sample(t0, dt, knots, [&](core::Time t) { return X_AB(t) * mount.X_BL; });
+  }
+  return core::PoseTrack::Sample(t0, dt, knots, [&](core::Time t) {
+    return X_AB(t) * mount.X_BL_AtAngle(sync->angle_rad + sync->rate_radps * core::ToSeconds(t - t0));
+  });
 }
 
 }  // namespace marssim::estimation

@@ -46,10 +46,10 @@ struct LaserConfig {
   std::string mount = "fixed";      // fixed | uav_vertical | turret
   Eigen::Vector3d p_B_m = Eigen::Vector3d::Zero();     // mount position in B
   Eigen::Vector3d ypr_rad = Eigen::Vector3d::Zero();   // fixed mount: R_BL = Rz·Ry·Rx
-  double turret_period_s = sensors::TurretConfig{}.period_s;
+  double turret_period_s = sensors::TurretMotion{}.period_s;
   double turret_height_m = 0.2;
   double turret_initial_angle_rad = 0.0;
-  double encoder_resolution_rad = sensors::TurretConfig{}.encoder_resolution_rad;
+  double encoder_resolution_rad = comm::LaserMountGeometry{}.encoder_resolution_rad;
   sensors::Utm30lxConfig utm;
 };
 

@@ -3,6 +3,9 @@
 
 #include <vector>
 
+#include <functional>
+
+#include "marssim/comm/laser_mount_geometry.hpp"
 #include "marssim/comm/laser_scan.hpp"
 #include "marssim/core/pose_track.hpp"
 
@@ -13,5 +16,14 @@ namespace marssim::estimation {
 /// Appends to `points_A`; `origins_A` (optional) gets the laser position of each.
 void ProjectScan(const comm::LaserScan& scan, const core::PoseTrack& X_AL,
                  std::vector<Eigen::Vector3d>* points_A, std::vector<Eigen::Vector3d>* origins_A = nullptr);
+
+/// The laser pose X_AL over one scan as the vehicle reconstructs it (paper
+/// 3.4.1): on a turret, the encoder angle latched by the scan's sync pulse at
+/// `t0`, advanced at the nominal turret rate, through the mount geometry; on
+/// the body poses X_AB(t) it is given. Sampled at t0 + k·span/knots, k = 0 … knots,
+/// in the time base of X_AB (the same as the scan's stamps when it projects them).
+/// `sync` is null for a fixed mount.
+core::PoseTrack LaserTrack(const comm::LaserMountGeometry& mount, const comm::TurretSync* sync, core::Time t0,
+                           core::Time span, int knots, const std::function<Eigen::Isometry3d(core::Time)>& X_AB);
 
 }  // namespace marssim::estimation

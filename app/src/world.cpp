@@ -92,8 +92,8 @@ sensors::ImuConfig MakeImu(const ImuSceneConfig& c) {
   imu.model = sensors::ImuPreset(c.model);
   imu.output_rate_hz = c.rate_hz;
   imu.errors = c.errors;
-  imu.X_BI.linear() = core::RotationFromYawPitchRoll(c.ypr_rad[0], c.ypr_rad[1], c.ypr_rad[2]);
-  imu.X_BI.translation() = c.p_B_m;
+  imu.X_BU.linear() = core::RotationFromYawPitchRoll(c.ypr_rad[0], c.ypr_rad[1], c.ypr_rad[2]);
+  imu.X_BU.translation() = c.p_B_m;
   return imu;
 }
 

@@ -157,8 +157,8 @@ Eigen::Vector3d Imu::Corrupt(const Eigen::Vector3d& x, const TriadErrors& e, Tri
 }
 
 ImuReading Imu::Sample(core::Time t_end, const std::function<ImuKinematics(core::Time)>& truth) {
-  const Eigen::Matrix3d R_IB = config_.X_BI.linear().transpose();
-  const Eigen::Vector3d r = config_.X_BI.translation();
+  const Eigen::Matrix3d R_UB = config_.X_BU.linear().transpose();
+  const Eigen::Vector3d r = config_.X_BU.translation();
   Eigen::Vector3d w_sum = Eigen::Vector3d::Zero(), f_sum = Eigen::Vector3d::Zero();
   for (int k = 0; k < decimation_; ++k) {
     const core::Time t = t_end - core::FromSeconds(k / config_.model.internal_rate_hz);
@@ -169,8 +169,8 @@ ImuReading Imu::Sample(core::Time t_end, const std::function<ImuKinematics(core:
   }
   ImuReading out;
   out.t_true = t_end;
-  out.gyro_radps = R_IB * w_sum / decimation_;
-  out.accel_mps2 = R_IB * f_sum / decimation_;
+  out.gyro_radps = R_UB * w_sum / decimation_;
+  out.accel_mps2 = R_UB * f_sum / decimation_;
   if (config_.errors) {
     out.gyro_radps = Corrupt(out.gyro_radps, config_.model.gyro, gyro_, &out.gyro_saturated);
     out.accel_mps2 = Corrupt(out.accel_mps2, config_.model.accel, accel_, &out.accel_saturated);

@@ -134,7 +134,7 @@ TEST(Imu, LeverArmAddsCentripetalAndTangentialAcceleration) {
   ImuConfig c;
   c.model = ImuPreset("adis16488");
   c.errors = false;
-  c.X_BI.translation() = Eigen::Vector3d(0.5, 0, 0);
+  c.X_BU.translation() = Eigen::Vector3d(0.5, 0, 0);
   Imu imu(c, core::RandomStream(1));
   ImuKinematics k;
   k.w_IB_B = Eigen::Vector3d(0, 0, 2.0);

@@ -8,10 +8,10 @@
 
 namespace marssim::comm {
 
-/// One IMU output sample, in the IMU's own axes I.
+/// One IMU output sample, in the IMU case's own axes U.
 struct ImuSample {
   core::Time stamp = 0;                                   // readout-unit stamp [ns]
-  Eigen::Vector3d gyro_radps = Eigen::Vector3d::Zero();   // angular rate of I w.r.t. inertial space [rad/s]
+  Eigen::Vector3d gyro_radps = Eigen::Vector3d::Zero();   // ω_IU_U: angular rate of U w.r.t. inertial space I [rad/s]
   Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();   // specific force [m/s²]
   bool operator==(const ImuSample& o) const {
     return stamp == o.stamp && gyro_radps == o.gyro_radps && accel_mps2 == o.accel_mps2;

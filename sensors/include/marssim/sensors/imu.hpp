@@ -42,7 +42,7 @@ struct ImuConfig {
   ImuModel model;
   double output_rate_hz = 200.0;  // the output is 2460/D Hz with D = round(2460 / output_rate_hz)
   bool errors = true;             // false: the ideal sensor (truth only)
-  Eigen::Isometry3d X_BI = Eigen::Isometry3d::Identity();  // IMU frame I on the body: lever arm and axes
+  Eigen::Isometry3d X_BU = Eigen::Isometry3d::Identity();  // the IMU case frame U on the body: lever arm and axes
 };
 
 /// Truth kinematics of the body frame B at one instant.
@@ -54,8 +54,8 @@ struct ImuKinematics {
 
 struct ImuReading {
   core::Time t_true = 0;                               // end of the averaging window
-  Eigen::Vector3d gyro_radps = Eigen::Vector3d::Zero();  // in I
-  Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();  // in I
+  Eigen::Vector3d gyro_radps = Eigen::Vector3d::Zero();  // in U
+  Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();  // in U
   bool gyro_saturated = false;                         // an axis held at ±range (datasheet: ±450 °/s)
   bool accel_saturated = false;                        // an axis held at ±range (±18 g)
 };

@@ -1,3 +1,5 @@
+// The Simulation: the stepped state of one run of a world, and the loop that
+// advances it (physics, then sensors, then what consumes their messages).
 #include "marssim/app/runner.hpp"
 
 #include <nlohmann/json.hpp>
@@ -14,9 +16,9 @@
 #include "marssim/app/outputs.hpp"
 #include "marssim/core/error.hpp"
 #include "marssim/core/parallel.hpp"
-#include "marssim/estimation/occupancy_mapper.hpp"
 #include "marssim/terrain/dem_io.hpp"
 #include "inertial_sensors.hpp"
+#include "reference_products.hpp"
 #include "scans.hpp"
 #include "sensor_recorder.hpp"
 #include "summary.hpp"
@@ -29,16 +31,6 @@ using core::Time;
 namespace fs = std::filesystem;
 
 constexpr Time kChunk = core::kNanosecondsPerSecond;  // sim time simulated per parallel batch
-
-/// What a run has gathered for one vehicle so far. Its cloud streams to disk;
-/// only a bounded sample of it stays, for the overlap evaluator and viewers.
-struct VehicleState {
-  explicit VehicleState(const EvaluationConfig& e) : sample(e.sample_cell_m, e.sample_points_per_cell, e.sample_max_points) {}
-  std::unique_ptr<PlyStream> cloud;
-  CloudSample sample;
-  StreamingErrorStats surface, on_terrain, on_meshes;
-  std::size_t scans = 0, points = 0;
-};
 
 /// Wheel or rotor states of a physics vehicle at 100 Hz.
 void WriteStates(const std::string& path, const StateLog& log) {
@@ -79,11 +71,7 @@ struct Simulation::State {
   std::vector<ScanJob> jobs;
   std::size_t next_job = 0;
   Time now = 0;
-  std::vector<VehicleState> gathered;  // per vehicle
-  std::unique_ptr<PlyStream> merged_cloud;
-  std::vector<std::vector<LatestScan>> latest;
-  // Map k < vehicles is that vehicle's own; the last one merges every scan.
-  std::vector<estimation::OccupancyMapper> maps;
+  std::unique_ptr<ReferenceProducts> products;
   std::unique_ptr<ProgressLine> progress;
   PhaseTimer timer;
   std::chrono::steady_clock::time_point wall_start = std::chrono::steady_clock::now();
@@ -101,19 +89,15 @@ struct Simulation::State {
 
 Simulation::Simulation(const World& w, const std::string& out_dir, bool progress) : s_(std::make_unique<State>(w)) {
   s_->jobs = PlanScans(w);
-  for (std::size_t v = 0; v < w.vehicles.size(); ++v) s_->gathered.emplace_back(w.config.evaluation);
-  for (const VehicleModel& v : w.vehicles) s_->latest.emplace_back(v.lasers.size());
-  for (std::size_t k = 0; k <= w.vehicles.size(); ++k) s_->maps.emplace_back(w.config.mapping);
   s_->progress = std::make_unique<ProgressLine>(progress);
   if (!out_dir.empty()) {
     MakeDirs(out_dir);
     s_->out = out_dir;
     for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
       s_->recorders.push_back(std::make_unique<SensorRecorder>(w.vehicles[v], s_->out / "sensors" / w.vehicles[v].name));
-      s_->gathered[v].cloud = std::make_unique<PlyStream>((s_->out / "clouds" / (w.vehicles[v].name + ".ply")).string(), w.frame);
     }
-    s_->merged_cloud = std::make_unique<PlyStream>((s_->out / "clouds" / "merged.ply").string(), w.frame);
   }
+  s_->products = std::make_unique<ReferenceProducts>(w, s_->out);
 }
 
 Simulation::~Simulation() = default;
@@ -151,50 +135,18 @@ void Simulation::State::SimulateChunk(std::size_t begin, std::size_t end) {
   std::vector<std::vector<float>> distances(end - begin);
   core::ParallelFor(results.size(), [&](std::size_t i) {
     results[i] = SimulateScan(w, motion.truth(jobs[begin + i].vehicle), clocks[jobs[begin + i].vehicle], jobs[begin + i]);
-    if (!recorders.empty()) distances[i] = SurfaceDistances(*w.scene, results[i].points_N, results[i].normals_N);
+    distances[i] = products->SurfaceDistancesOf(results[i]);
   });
   timer.Lap("lasers");
-  // The ray casting of each scan is done once, in parallel over the scans; its
-  // updates then go, in time order, to the vehicle's map and to the merged map
-  // (different trees, so the two fill in parallel).
-  std::vector<estimation::ScanUpdate> updates(results.size());
-  core::ParallelFor(results.size(), [&](std::size_t i) {
-    std::vector<Eigen::Vector3d> p;
-    p.reserve(results[i].points_N.size());
-    for (const auto& q : results[i].points_N) p.push_back(core::MapFrame::NavToWorld(q));
-    updates[i] = maps.back().ComputeUpdate(core::MapFrame::NavToWorld(results[i].origin_N), p, false);
-  });
-  core::ParallelFor(2, [&](std::size_t which) {
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      maps[which == 0 ? jobs[begin + i].vehicle : maps.size() - 1].Apply(updates[i]);
-    }
-  });
+  const std::vector<ScanJob> chunk(jobs.begin() + begin, jobs.begin() + end);
+  products->Map(chunk, results);
   timer.Lap("mapping");
   for (std::size_t i = 0; i < results.size(); ++i) {
-    const ScanJob& job = jobs[begin + i];
-    VehicleState& v = gathered[job.vehicle];
+    const ScanJob& job = chunk[i];
     SimulatedScan& r = results[i];
-    if (!recorders.empty()) {
-      Deliver(job.vehicle, {comm::LaserSource(job.laser), job.t_first, r.scan});
-      if (r.sync) Deliver(job.vehicle, {comm::LaserSource(job.laser), job.t_first, *r.sync});
-      const auto rgb = KindColour(w.vehicles[job.vehicle].kind);
-      v.cloud->Append(r.points_N, rgb);
-      merged_cloud->Append(r.points_N, rgb);
-      v.surface.Add(distances[i]);
-      std::vector<float> terrain_part, mesh_part;
-      for (std::size_t k = 0; k < distances[i].size(); ++k) {
-        (terrain::RayScene::IsTerrain(r.surfaces[k]) ? terrain_part : mesh_part).push_back(distances[i][k]);
-      }
-      v.on_terrain.Add(terrain_part);
-      v.on_meshes.Add(mesh_part);
-    }
-    v.sample.Add(r.points_N);
-    v.points += r.points_N.size();
-    ++v.scans;
-    LatestScan& latest_scan = latest[job.vehicle][job.laser];
-    latest_scan.t_first = job.t_first;
-    latest_scan.origin_N = r.origin_N;
-    latest_scan.points_N = std::move(r.points_N);
+    Deliver(job.vehicle, {comm::LaserSource(job.laser), job.t_first, r.scan});
+    if (r.sync) Deliver(job.vehicle, {comm::LaserSource(job.laser), job.t_first, *r.sync});
+    products->Add(job, r, distances[i]);
   }
   timer.Lap("writing");
 }
@@ -206,11 +158,10 @@ const World& Simulation::world() const { return s_->w; }
 const vehicles::Trajectory& Simulation::truth(std::size_t vehicle) const { return s_->motion.truth(vehicle); }
 std::vector<Fault> Simulation::faults() const { return s_->motion.faults(); }
 const std::vector<Eigen::Vector3d>& Simulation::cloud_N(std::size_t vehicle) const {
-  return s_->gathered.at(vehicle).sample.points();
+  return s_->products->vehicle(vehicle).sample.points();
 }
-const std::vector<std::vector<LatestScan>>& Simulation::latest_scans() const { return s_->latest; }
-
-const estimation::OccupancyMapper& Simulation::merged_map() const { return s_->maps.back(); }
+const std::vector<std::vector<LatestScan>>& Simulation::latest_scans() const { return s_->products->latest(); }
+const estimation::OccupancyMapper& Simulation::merged_map() const { return s_->products->merged_map(); }
 
 void Simulation::WriteOutputs() {
   if (s_->recorders.empty() && !s_->w.vehicles.empty()) {
@@ -235,9 +186,8 @@ void Simulation::State::Write() {
   nlohmann::ordered_json vehicles = nlohmann::ordered_json::array();
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
     const VehicleModel& vi = w.vehicles[v];
-    VehicleState& s = gathered[v];
-    s.cloud->Close();
-    maps[v].WriteBinary((out / "maps" / (vi.name + ".bt")).string());
+    const VehicleProducts& s = products->vehicle(v);
+    products->WriteVehicle(v);
     WriteTum((out / "trajectories" / (vi.name + "_truth.tum")).string(), w.frame, motion.truth(v));
     nlohmann::ordered_json j;
     j["name"] = vi.name;
@@ -248,8 +198,8 @@ void Simulation::State::Write() {
     j["surface_distance"] = StatsJson(s.surface.Stats());
     j["surface_distance_terrain"] = StatsJson(s.on_terrain.Stats());
     j["surface_distance_meshes"] = StatsJson(s.on_meshes.Stats());
-    j["map_occupied_voxels"] = maps[v].occupied_leaf_count();
-    j["map_tiles"] = maps[v].tiles().size();
+    j["map_occupied_voxels"] = products->map(v).occupied_leaf_count();
+    j["map_tiles"] = products->map(v).tiles().size();
     j["evaluation_sample_points"] = s.sample.points().size();
     if (motion.has_mission(v)) {
       AddMissionJson(motion.figures(v), &j);
@@ -263,9 +213,8 @@ void Simulation::State::Write() {
   summary["cloud_overlaps"] = OverlapsJson(w, Overlaps());
   timer.Lap("evaluation");
 
-  merged_cloud->Close();
-  maps.back().WriteBinary((out / "maps" / "merged.bt").string());
-  summary["merged_map_occupied_voxels"] = maps.back().occupied_leaf_count();
+  products->WriteMerged();
+  summary["merged_map_occupied_voxels"] = products->merged_map().occupied_leaf_count();
   terrain::WriteDem(*w.grid, (out / "truth" / "terrain.tif").string());
   if (!w.meshes_M.empty()) {  // an empty PLY would be no mesh at all (mesh readers refuse it)
     terrain::TriangleMesh all_meshes;
@@ -284,7 +233,7 @@ std::vector<CloudOverlap> Simulation::State::Overlaps() {
   const EvaluationConfig& e = w.config.evaluation;
   if (!e.cloud_overlap) return {};
   std::vector<const CloudSample*> samples;
-  for (const VehicleState& v : gathered) samples.push_back(&v.sample);
+  for (std::size_t v = 0; v < w.vehicles.size(); ++v) samples.push_back(&products->vehicle(v).sample);
   return CloudOverlaps(samples, e.overlap_radius_m, e.overlap_min_neighbours, [&](std::size_t done, std::size_t total) {
     progress->Update("evaluation", static_cast<double>(done), static_cast<double>(total), wall(), "pairs");
   });

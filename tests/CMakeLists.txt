@@ -48,6 +48,8 @@ endforeach()
 marssim_test(comm_laser_scan_test SOURCES comm/laser_scan_test.cpp LIBS marssim::comm)
 marssim_test(comm_wire_test SOURCES comm/wire_test.cpp LIBS marssim::comm)
 marssim_test(comm_laser_mount_geometry_test SOURCES comm/laser_mount_geometry_test.cpp LIBS marssim::comm)
+marssim_test(comm_record_test SOURCES comm/record_test.cpp LIBS marssim::comm)
+marssim_test(comm_wire_link_test SOURCES comm/wire_link_test.cpp LIBS marssim::comm)
 
 # Fuzz targets (fuzz/*_fuzz.cpp, each an LLVMFuzzerTestOneInput): every test run
 # gives each a bounded mutation run of MARSSIM_FUZZ_SECONDS from its seed corpus

@@ -1,6 +1,7 @@
 #include "inertial_sensors.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "marssim/core/atmosphere.hpp"
 
@@ -121,6 +122,13 @@ void InertialSensors::EmitUntil(const vehicles::Trajectory& truth, bool complete
       sink.Consume({comm::kBarometerSource, next_baro_, m});
     }
   }
+}
+
+core::Time InertialSensors::emitted_until() const {
+  core::Time t = std::numeric_limits<core::Time>::max();
+  if (imu_) t = std::min(t, next_imu_);
+  if (baro_) t = std::min(t, next_baro_);
+  return t;
 }
 
 std::vector<Saturation> InertialSensors::saturation() const {

@@ -50,6 +50,8 @@ class InertialSensors {
   /// whose truth is final (`complete`: the truth is whole), stamped by `clock`.
   void EmitUntil(const vehicles::Trajectory& truth, bool complete, core::Time t, const sensors::ReadoutClock& clock,
                  comm::MessageSink& sink);
+  /// Every sample before this true time has been emitted.
+  core::Time emitted_until() const;
   /// The sensors that saturated so far: gyro, accelerometer, barometer.
   std::vector<Saturation> saturation() const;
 

@@ -9,11 +9,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
 #include "marssim/app/evaluation.hpp"
 #include "marssim/app/outputs.hpp"
+#include "marssim/comm/record.hpp"
+#include "marssim/comm/wire_link.hpp"
 #include "marssim/core/error.hpp"
 #include "marssim/core/parallel.hpp"
 #include "marssim/terrain/dem_io.hpp"
@@ -46,12 +49,38 @@ void WriteStates(const std::string& path, const StateLog& log) {
 }
 
 void MakeDirs(const std::string& out) {
-  for (const char* sub : {"clouds", "maps", "trajectories", "truth", "states"}) {
+  for (const char* sub : {"clouds", "maps", "trajectories", "truth", "states", "records"}) {
     std::error_code ec;
     fs::create_directories(fs::path(out) / sub, ec);
     if (ec) throw core::InputError(out + ": cannot create output folder (" + ec.message() + ")");
   }
 }
+
+/// Where one vehicle's messages go: its sensor streams, with their true times,
+/// and — in stamp order, through the wire, as its on-board stack is handed
+/// them — its message record, records/<vehicle>.msgs.
+class VehicleOutbox : public comm::MessageSink {
+ public:
+  VehicleOutbox(const VehicleModel& v, const fs::path& out)
+      : streams_(v, out / "sensors" / v.name), record_((out / "records" / (v.name + ".msgs")).string()) {}
+  void Consume(const comm::Delivery& d) override {
+    streams_.Consume(d);
+    in_stamp_order_.Consume(d);
+  }
+  /// Every message stamped before `watermark` can go on: no earlier one can still come.
+  void Release(Time watermark) { in_stamp_order_.Release(watermark); }
+  /// Hands on what is held and closes the files.
+  void Close() {
+    in_stamp_order_.Flush();
+    record_.Close();
+  }
+
+ private:
+  SensorRecorder streams_;
+  comm::RecordWriter record_;
+  comm::WireLink wire_{record_};
+  comm::StampOrder in_stamp_order_{wire_};
+};
 
 }  // namespace
 
@@ -66,7 +95,7 @@ struct Simulation::State {
   VehicleMotion motion;
   std::vector<sensors::ReadoutClock> clocks;  // per vehicle
   std::vector<InertialSensors> inertial;      // per vehicle
-  std::vector<std::unique_ptr<SensorRecorder>> recorders;  // per vehicle, with an output folder
+  std::vector<std::unique_ptr<VehicleOutbox>> outboxes;  // per vehicle, with an output folder
   fs::path out;
   std::vector<ScanJob> jobs;
   std::size_t next_job = 0;
@@ -80,8 +109,10 @@ struct Simulation::State {
   /// Physics up to t, then the inertial samples whose truth is final by then.
   void StepTo(Time t);
   void Deliver(std::size_t vehicle, const comm::Delivery& d) {
-    if (!recorders.empty()) recorders[vehicle]->Consume(d);
+    if (!outboxes.empty()) outboxes[vehicle]->Consume(d);
   }
+  /// Lets each vehicle's messages go on up to where all its sensors have emitted.
+  void ReleaseMessages();
   void SimulateChunk(std::size_t begin, std::size_t end);
   void Write();
   std::vector<CloudOverlap> Overlaps();
@@ -94,7 +125,7 @@ Simulation::Simulation(const World& w, const std::string& out_dir, bool progress
     MakeDirs(out_dir);
     s_->out = out_dir;
     for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
-      s_->recorders.push_back(std::make_unique<SensorRecorder>(w.vehicles[v], s_->out / "sensors" / w.vehicles[v].name));
+      s_->outboxes.push_back(std::make_unique<VehicleOutbox>(w.vehicles[v], s_->out));
     }
   }
   s_->products = std::make_unique<ReferenceProducts>(w, s_->out);
@@ -113,19 +144,30 @@ void Simulation::AdvanceTo(Time t) {
     s.StepTo(s.jobs[stop - 1].t_first + kLongestScan);  // every beam of the chunk has fired
     s.SimulateChunk(s.next_job, stop);
     s.next_job = stop;
+    s.ReleaseMessages();
     s.progress->Update("sim", core::ToSeconds(chunk_end), s.w.config.duration_s, s.wall());
   }
   s.StepTo(t);
+  s.ReleaseMessages();
   s.now = std::max(s.now, t);
+}
+
+void Simulation::State::ReleaseMessages() {
+  constexpr Time kNever = std::numeric_limits<Time>::max();
+  const Time scans_until = next_job < jobs.size() ? jobs[next_job].t_first : kNever;
+  for (std::size_t v = 0; v < outboxes.size(); ++v) {
+    const Time until = std::min(scans_until, inertial[v].emitted_until());
+    outboxes[v]->Release(until == kNever ? kNever : clocks[v].Stamp(until));
+  }
 }
 
 void Simulation::State::StepTo(Time t) {
   motion.AdvanceTo(t);
   timer.Lap("physics");
-  if (recorders.empty()) return;  // nothing consumes inertial messages
+  if (outboxes.empty()) return;  // nothing consumes inertial messages
   const bool complete = t >= core::FromSeconds(w.config.duration_s);
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
-    inertial[v].EmitUntil(motion.truth(v), complete, t, clocks[v], *recorders[v]);
+    inertial[v].EmitUntil(motion.truth(v), complete, t, clocks[v], *outboxes[v]);
   }
   timer.Lap("inertial sensors");
 }
@@ -164,7 +206,7 @@ const std::vector<std::vector<LatestScan>>& Simulation::latest_scans() const { r
 const estimation::OccupancyMapper& Simulation::merged_map() const { return s_->products->merged_map(); }
 
 void Simulation::WriteOutputs() {
-  if (s_->recorders.empty() && !s_->w.vehicles.empty()) {
+  if (s_->outboxes.empty() && !s_->w.vehicles.empty()) {
     throw std::logic_error("Simulation::WriteOutputs without an output folder");
   }
   AdvanceTo(end());
@@ -174,7 +216,8 @@ void Simulation::WriteOutputs() {
 
 void Simulation::State::Write() {
   timer.Lap("lasers");
-  recorders.clear();  // closes the sensor streams
+  for (auto& o : outboxes) o->Close();
+  outboxes.clear();  // closes the sensor streams
   std::vector<Saturation> saturation;
   for (const InertialSensors& s : inertial) {
     for (const Saturation& held : s.saturation()) saturation.push_back(held);

@@ -14,7 +14,7 @@ namespace {
 using marssim::testing::TempDir;
 using marssim::testing::WriteFile;
 
-/// A UGV with a mission beside a scripted one, on generated ground, for 2 s.
+/// A UGV with a mission and inertial sensors beside a scripted one, on generated ground, for 2 s.
 const char* kTwoVehicles = R"(name: t
 planet: mars
 duration_s: 2
@@ -23,6 +23,9 @@ terrain:
 vehicles:
   - name: driven
     kind: ugv
+    imu: {model: adis16488, rate_hz: 200}
+    barometer: {rate_hz: 10}
+    clock: {resolution_s: 0.01}   # coarse: many messages share a stamp
     mission:
       - {east_north_m: [10, 15]}
       - {east_north_m: [20, 15], speed_mps: 0.5}
@@ -65,6 +68,23 @@ TEST(Simulation, HowFarItIsAdvancedAtATimeChangesNothing) {
       ASSERT_TRUE(whole.truth(v).waypoints()[k].X_NB.matrix() == steps.truth(v).waypoints()[k].X_NB.matrix()) << k;
     }
     EXPECT_EQ(whole.cloud_N(v), steps.cloud_N(v)) << v;
+  }
+}
+
+TEST(Simulation, TheRecordsAndStreamsDoNotDependOnHowFarItIsAdvancedAtATime) {
+  TempDir dir;
+  const World w = Build(dir, kTwoVehicles);
+  {
+    Simulation whole(w, dir / "whole", false), steps(w, dir / "steps", false);
+    for (core::Time t = 0; t <= core::FromSeconds(2.0); t += core::FromSeconds(0.0173)) steps.AdvanceTo(t);
+    whole.WriteOutputs();
+    steps.WriteOutputs();
+  }
+  for (const char* f : {"records/driven.msgs", "records/scripted.msgs", "sensors/driven/laser_l.csv", "sensors/driven/imu.csv",
+                        "sensors/driven/turret.csv", "states/driven.csv", "maps/merged.bt"}) {
+    const std::string a = marssim::testing::ReadFile(dir / (std::string("whole/") + f));
+    EXPECT_GT(a.size(), 100u) << f;
+    EXPECT_TRUE(a == marssim::testing::ReadFile(dir / (std::string("steps/") + f))) << f;
   }
 }
 

@@ -8,15 +8,20 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "image_support.hpp"
+#include "marssim/comm/record.hpp"
+#include "marssim/comm/wire_link.hpp"
 #include "test_support.hpp"
 
 namespace marssim {
 namespace {
 
+using marssim::testing::LineCount;
 using marssim::testing::ReadFile;
 using marssim::testing::RunMarssim;
 using marssim::testing::TempDir;
@@ -114,7 +119,7 @@ TEST_F(VwBus, SameSceneAndSeedGiveByteIdenticalOutputsWithOneOrTwoThreads) {
                         "truth/terrain.tif", "truth/meshes.ply", "sensors/uav/imu.csv", "sensors/uav/baro.csv",
                         "sensors/uav/laser_utm_vertical.csv", "sensors/ugv/imu.csv", "sensors/ugv/baro.csv",
                         "sensors/ugv/turret.csv", "sensors/ugv/laser_utm_turret.csv", "states/uav.csv",
-                        "states/ugv.csv"}) {
+                        "states/ugv.csv", "records/uav.msgs", "records/ugv.msgs"}) {
     SCOPED_TRACE(f);
     const std::string a = ReadFile(*dir_ / (std::string("a/") + f));
     EXPECT_GT(a.size(), 100u);
@@ -122,6 +127,31 @@ TEST_F(VwBus, SameSceneAndSeedGiveByteIdenticalOutputsWithOneOrTwoThreads) {
   }
   // And the seed matters: another seed gives other noise.
   EXPECT_FALSE(ReadFile(*dir_ / "a/clouds/uav.ply") == ReadFile(*dir_ / "seed8/clouds/uav.ply"));
+}
+
+// A record holds every message its vehicle's sensors emitted, through the
+// wire and in stamp order: as many as the sensor streams have rows.
+TEST_F(VwBus, EachRecordHoldsEveryMessageOfItsVehicleInStampOrder) {
+  for (const std::string v : {"uav", "ugv"}) {
+    SCOPED_TRACE(v);
+    comm::RecordReader record(*dir_ / ("a/records/" + v + ".msgs"));
+    std::map<std::size_t, std::size_t> by_type;  // Message index -> frames
+    core::Time last = std::numeric_limits<core::Time>::min();
+    while (const std::optional<comm::Frame> f = record.Next()) {
+      const core::Time stamp = comm::StampOf(f->message);
+      ASSERT_GE(stamp, last);
+      last = stamp;
+      ++by_type[f->message.index()];
+    }
+    const std::string sensors = *dir_ / ("a/sensors/" + v + "/");
+    const std::string laser = v == "uav" ? "laser_utm_vertical.csv" : "laser_utm_turret.csv";
+    auto rows = [&](const std::string& csv) { return static_cast<std::size_t>(LineCount(ReadFile(sensors + csv)) - 1); };
+    EXPECT_EQ(by_type[0], rows("imu.csv"));
+    EXPECT_EQ(by_type[1], rows("baro.csv"));
+    EXPECT_EQ(by_type[2], rows(laser));
+    EXPECT_EQ(by_type[3], v == "ugv" ? rows("turret.csv") : 0u);
+    EXPECT_GT(by_type[2], 400u);
+  }
 }
 
 TEST_F(VwBus, UavFliesItsPassWithin20cmAndTheUgvStaysParked) {

@@ -214,14 +214,21 @@ vehicles::Trajectory ScriptedTruth(const World& w, std::size_t vehicle, std::vec
 
 terrain::HeightGrid BuildTerrain(const TerrainConfig& c, const std::function<void(double)>& progress) {
   if (c.dem_path.empty()) return terrain::GenerateTerrain(c.generate);
-  terrain::HeightGrid grid = terrain::LoadDem(c.dem_path, c.band, terrain::DemLimits{}, progress);
-  if (c.crop) {
+  auto load = [&] {
+    if (!c.crop) return terrain::LoadDem(c.dem_path, c.band, terrain::DemLimits{}, progress);
+    // A crop reads only the posts under its window.
+    const terrain::MapRect window{c.crop_m[0], c.crop_m[1], c.crop_m[2], c.crop_m[3]};
     try {
-      grid = terrain::Resample(grid, c.crop_m[0], c.crop_m[1], c.crop_m[2], c.crop_m[3], c.crop_resolution_m);
-    } catch (const core::InputError& e) {  // the window is only known to be wrong once the DEM is read
-      throw core::InputError(c.dem_path + ": key 'terrain.crop_m': " + e.what());
+      const terrain::HeightGrid under = terrain::LoadDem(c.dem_path, c.band, terrain::DemLimits{}, progress, window);
+      return terrain::Resample(under, c.crop_m[0], c.crop_m[1], c.crop_m[2], c.crop_m[3], c.crop_resolution_m);
+    } catch (const core::InputError& e) {
+      // Only the DEM's header tells whether the window is inside it.
+      const std::string what = e.what();
+      if (what.rfind("terrain crop", 0) != 0) throw;
+      throw core::InputError(c.dem_path + ": key 'terrain.crop_m': " + what);
     }
-  }
+  };
+  terrain::HeightGrid grid = load();
   if (c.detail) terrain::AddProceduralDetail(grid, *c.detail);
   return grid;
 }

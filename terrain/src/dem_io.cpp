@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "marssim/core/error.hpp"
+#include "marssim/terrain/procedural.hpp"
 
 namespace marssim::terrain {
 namespace {
@@ -103,12 +104,19 @@ struct PostRules {
   double nodata = 0.0, scale = 1.0, offset = 0.0;
 };
 
-/// Calls row(r, samples) for every file row r in order, reading strips of whole
-/// blocks (about 32 MB) as float64: memory stays bounded whatever the DEM's size.
-/// `progress` (optional) hears from + span · (rows read / h) after each strip.
+/// Posts in file order: columns [x0, x0 + width), rows [y0, y0 + height) as stored.
+struct DemWindow {
+  int x0 = 0, y0 = 0, width = 0, height = 0;
+};
+
+/// Calls row(r, samples) for every row r of the window in order (r from 0),
+/// reading strips of whole blocks (about 32 MB) as float64: memory stays
+/// bounded whatever the DEM's size. `progress` (optional) hears
+/// from + span · (rows read / rows) after each strip.
 template <typename RowFn>
-void ForEachStrip(const std::string& path, GDALRasterBand& band, int w, int h, RowFn row,
+void ForEachStrip(const std::string& path, GDALRasterBand& band, const DemWindow& win, RowFn row,
                   const std::function<void(double)>& progress, double from, double span) {
+  const int w = win.width, h = win.height;
   int block_x = 0, block_y = 0;
   band.GetBlockSize(&block_x, &block_y);
   const int rows_per_32mb = std::max(1, (1 << 22) / w);
@@ -117,9 +125,10 @@ void ForEachStrip(const std::string& path, GDALRasterBand& band, int w, int h, R
   for (int r0 = 0; r0 < h; r0 += strip) {
     const int n = std::min(strip, h - r0);
     CPLErrorReset();
-    if (band.RasterIO(GF_Read, 0, r0, w, n, buffer.data(), w, n, GDT_Float64, 0, 0) != CE_None) {
-      throw InputError(path + ": cannot read rows " + std::to_string(r0) + " to " + std::to_string(r0 + n - 1) +
-                       " (block row " + std::to_string(r0 / std::max(1, block_y)) + " of " + std::to_string(block_x) +
+    const int first = win.y0 + r0;
+    if (band.RasterIO(GF_Read, win.x0, first, w, n, buffer.data(), w, n, GDT_Float64, 0, 0) != CE_None) {
+      throw InputError(path + ": cannot read rows " + std::to_string(first) + " to " + std::to_string(first + n - 1) +
+                       " (block row " + std::to_string(first / std::max(1, block_y)) + " of " + std::to_string(block_x) +
                        " x " + std::to_string(block_y) + " blocks): " + LastGdalError());
     }
     for (int r = 0; r < n; ++r) row(r0 + r, buffer.data() + static_cast<std::size_t>(r) * w);
@@ -128,8 +137,27 @@ void ForEachStrip(const std::string& path, GDALRasterBand& band, int w, int h, R
 }
 
 // Everything a header can get wrong, refused before a post is read.
+/// The posts whose cells cover `rect` with one post of margin, clamped to the
+/// DEM; an InputError when `rect` leaves the DEM's posts. Needs a geotransform
+/// with positive x spacing and non-zero y spacing.
+DemWindow WindowCovering(const DemHeader& header, const MapRect& rect) {
+  const double* gt = header.geotransform;
+  const int W = header.width, H = header.height;
+  const double y_first = gt[3] + 0.5 * gt[5], y_last = gt[3] + (H - 0.5) * gt[5];
+  CheckWindowInside(rect.west_m, rect.south_m, rect.east_m, rect.north_m,
+                    MapRect{gt[0] + 0.5 * gt[1], std::min(y_first, y_last), gt[0] + (W - 0.5) * gt[1],
+                            std::max(y_first, y_last)});
+  // Fractional post indices of the rectangle's edges (post k's centre is at index k).
+  const double i0 = (rect.west_m - gt[0]) / gt[1] - 0.5, i1 = (rect.east_m - gt[0]) / gt[1] - 0.5;
+  const double ra = (rect.north_m - gt[3]) / gt[5] - 0.5, rb = (rect.south_m - gt[3]) / gt[5] - 0.5;
+  auto clamp = [](double v, int n) { return std::clamp(static_cast<int>(v), 0, n - 1); };
+  const int x0 = clamp(std::floor(i0) - 1, W), x1 = clamp(std::ceil(i1) + 1, W);
+  const int y0 = clamp(std::floor(std::min(ra, rb)) - 1, H), y1 = clamp(std::ceil(std::max(ra, rb)) + 1, H);
+  return DemWindow{x0, y0, x1 - x0 + 1, y1 - y0 + 1};
+}
+
 void ValidateHeader(const std::string& path, GDALDataset& ds, const DemHeader& header, int band_index,
-                    const DemLimits& limits) {
+                    const DemLimits& limits, std::int64_t posts_to_read) {
   if (band_index < 1 || band_index > header.bands) {
     throw InputError(path + ": has " + std::to_string(header.bands) + " band(s), band " +
                      std::to_string(band_index) + " requested");
@@ -137,14 +165,15 @@ void ValidateHeader(const std::string& path, GDALDataset& ds, const DemHeader& h
   const int w = header.width;
   const int h = header.height;
   if (w < 2 || h < 2) throw InputError(path + ": a DEM needs at least 2 x 2 posts");
-  const std::int64_t posts = static_cast<std::int64_t>(w) * h;
-  if (posts > limits.max_posts) {
+  if (posts_to_read > limits.max_posts) {
     std::ostringstream m;
     m.precision(3);
-    m << path << ": " << w << " x " << h << " posts need about "
-      << static_cast<double>(posts) * DemLimits::kRunBytesPerPost / 1e9 << " GB in a run, more than the "
-      << static_cast<double>(limits.max_posts) * DemLimits::kRunBytesPerPost / 1e9
-      << " GB allowed (physical memory); crop it first, e.g. gdal_translate -srcwin";
+    const bool whole = posts_to_read == static_cast<std::int64_t>(w) * h;
+    m << path << ": ";
+    if (!whole) m << "the crop window's " << posts_to_read << " of ";
+    m << "its " << w << " x " << h << " posts need about " << static_cast<double>(posts_to_read) * DemLimits::kRunBytesPerPost / 1e9
+      << " GB in a run, more than the " << static_cast<double>(limits.max_posts) * DemLimits::kRunBytesPerPost / 1e9
+      << " GB allowed (physical memory); " << (whole ? "crop it (terrain.crop_m)" : "crop less");
     throw InputError(m.str());
   }
   // GDAL reads whole blocks: a header may claim one block of gigabytes for a few posts.
@@ -183,7 +212,7 @@ DemHeader ReadDemHeader(const std::string& path) { return HeaderOf(*OpenDem(path
 DemHeader CheckDem(const std::string& path, int band, const DemLimits& limits) {
   const DatasetPtr ds = OpenDem(path);
   const DemHeader header = HeaderOf(*ds);
-  ValidateHeader(path, *ds, header, band, limits);
+  ValidateHeader(path, *ds, header, band, limits, static_cast<std::int64_t>(header.width) * header.height);
   return header;
 }
 
@@ -221,12 +250,17 @@ std::int64_t DemLimits::DefaultMaxPosts() {
 }
 
 HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& limits,
-                   const std::function<void(double)>& progress) {
+                   const std::function<void(double)>& progress, const std::optional<MapRect>& covering) {
   const DatasetPtr ds = OpenDem(path);
   const DemHeader header = HeaderOf(*ds);
-  ValidateHeader(path, *ds, header, band_index, limits);
-  const int w = header.width;
-  const int h = header.height;
+  DemWindow win{0, 0, header.width, header.height};
+  // The window needs the geotransform; a header without a usable one is refused below.
+  if (covering && header.has_geotransform && header.geotransform[1] > 0.0 && header.geotransform[5] != 0.0) {
+    win = WindowCovering(header, *covering);
+  }
+  ValidateHeader(path, *ds, header, band_index, limits, static_cast<std::int64_t>(win.width) * win.height);
+  const int w = win.width;
+  const int h = win.height;
   const double* gt = header.geotransform;
   GDALRasterBand* band = ds->GetRasterBand(band_index);
   const PostRules rules(*band);
@@ -245,7 +279,7 @@ HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& lim
   HeightBuffer heights(width * h);  // every post is written below
   double sum = 0.0;
   std::size_t valid = 0;
-  ForEachStrip(path, *band, w, h, [&](int r, const double* posts) {
+  ForEachStrip(path, *band, win, [&](int r, const double* posts) {
     float* row = heights.data() + grid_row(r) * width;
     for (std::size_t i = 0; i < width; ++i) {
       const double v = rules.Elevation(posts[i]);
@@ -264,7 +298,7 @@ HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& lim
   if (exact_in_float) {
     for (float& v : heights) v = static_cast<float>(static_cast<double>(v) - datum);
   } else {
-    ForEachStrip(path, *band, w, h, [&](int r, const double* posts) {
+    ForEachStrip(path, *band, win, [&](int r, const double* posts) {
       float* row = heights.data() + grid_row(r) * width;
       for (std::size_t i = 0; i < width; ++i) row[i] = static_cast<float>(rules.Elevation(posts[i]) - datum);
     }, progress, 0.5, 0.5);
@@ -273,8 +307,8 @@ HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& lim
   GridGeoref georef;
   georef.spacing_x_m = gt[1];
   georef.spacing_y_m = std::abs(gt[5]);
-  georef.west_m = gt[0] + 0.5 * gt[1];
-  georef.south_m = north_up ? gt[3] + (h - 0.5) * gt[5] : gt[3] + 0.5 * gt[5];
+  georef.west_m = gt[0] + (win.x0 + 0.5) * gt[1];
+  georef.south_m = north_up ? gt[3] + (win.y0 + h - 0.5) * gt[5] : gt[3] + (win.y0 + 0.5) * gt[5];
   georef.crs_wkt = header.crs_wkt;
 
   return HeightGrid(w, h, georef, datum, std::move(heights));

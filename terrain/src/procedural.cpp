@@ -253,22 +253,24 @@ HeightGrid GenerateTerrain(const TerrainGeneration& c) {
   return grid;
 }
 
+void CheckWindowInside(double west, double south, double east, double north, const MapRect& span) {
+  if (!(east > west && north > south)) throw core::InputError("terrain crop: empty window");
+  if (west >= span.west_m && east <= span.east_m && south >= span.south_m && north <= span.north_m) return;
+  auto fixed = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.1f", v);
+    return std::string(b);
+  };
+  throw core::InputError("terrain crop window [" + fixed(west) + ", " + fixed(south) + ", " + fixed(east) + ", " +
+                         fixed(north) + "] (west, south, east, north) leaves the DEM, whose posts span [" +
+                         fixed(span.west_m) + ", " + fixed(span.south_m) + ", " + fixed(span.east_m) + ", " +
+                         fixed(span.north_m) + "]");
+}
+
 HeightGrid Resample(const HeightGrid& coarse, double west, double south, double east, double north,
                     double resolution) {
-  if (!(east > west && north > south)) throw core::InputError("terrain crop: empty window");
-  if (!coarse.Contains(west, south) || !coarse.Contains(east, north)) {
-    // Name both extents: the user has only the numbers to go on.
-    auto fixed = [](double v) {
-      char b[32];
-      std::snprintf(b, sizeof b, "%.1f", v);
-      return std::string(b);
-    };
-    const GridGeoref& g = coarse.georef();
-    throw core::InputError("terrain crop window [" + fixed(west) + ", " + fixed(south) + ", " + fixed(east) + ", " +
-                           fixed(north) + "] (west, south, east, north) leaves the DEM, whose posts span [" +
-                           fixed(g.west_m) + ", " + fixed(g.south_m) + ", " + fixed(coarse.east_edge_m()) + ", " +
-                           fixed(coarse.north_edge_m()) + "]");
-  }
+  CheckWindowInside(west, south, east, north,
+                    MapRect{coarse.georef().west_m, coarse.georef().south_m, coarse.east_edge_m(), coarse.north_edge_m()});
   const int w = static_cast<int>(std::floor((east - west) / resolution)) + 1;
   const int h = static_cast<int>(std::floor((north - south) / resolution)) + 1;
   if (static_cast<double>(w) * h > 1.2e9) throw core::InputError("terrain crop: too many posts");

@@ -223,3 +223,47 @@ TEST(LoadDem, BlocksThatFailToReadNameTheFileAndTheBlock) {
 }
 
 }  // namespace marssim::terrain
+
+namespace marssim::terrain {
+
+// A crop reads only the posts under its window (with one post of margin):
+// they hold the same elevations as the whole DEM there, and only they count
+// against the memory limit.
+TEST(LoadDem, ACoveringWindowReadsOnlyThePostsUnderIt) {
+  TempDir dir;
+  const HeightGrid whole = MarsPlane();  // posts every 2 m from (4598800.5, 1089500.5) to (4598838.5, 1089518.5)
+  WriteDem(whole, dir / "plane.tif");
+  const MapRect rect{4598810.0, 1089504.0, 4598818.0, 1089510.0};
+  DemLimits limits;
+  limits.max_posts = 100;  // the whole DEM (200 posts) would be refused
+  const HeightGrid part = LoadDem(dir / "plane.tif", 1, limits, nullptr, rect);
+  EXPECT_LT(part.width() * part.height(), 100);
+  EXPECT_LE(part.georef().west_m, rect.west_m - 2.0);  // one post of margin
+  EXPECT_GE(part.east_edge_m(), rect.east_m + 2.0);
+  EXPECT_LE(part.georef().south_m, rect.south_m - 2.0);
+  EXPECT_GE(part.north_edge_m(), rect.north_m + 2.0);
+  const HeightGrid full = LoadDem(dir / "plane.tif");
+  for (int j = 0; j < part.height(); ++j) {
+    for (int i = 0; i < part.width(); ++i) {
+      const auto a = part.ElevationAt(part.east_m(i), part.north_m(j));
+      const auto b = full.ElevationAt(part.east_m(i), part.north_m(j));
+      ASSERT_EQ(a.has_value(), b.has_value()) << i << " " << j;
+      if (a) EXPECT_NEAR(*a, *b, 1e-3) << i << " " << j;
+    }
+  }
+}
+
+TEST(LoadDem, ACoveringWindowThatLeavesTheDemNamesBothExtents) {
+  TempDir dir;
+  WriteDem(MarsPlane(), dir / "plane.tif");
+  try {
+    LoadDem(dir / "plane.tif", 1, DemLimits{}, nullptr, MapRect{4598790.0, 1089504.0, 4598818.0, 1089510.0});
+    ADD_FAILURE() << "a window west of the DEM loaded";
+  } catch (const core::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("leaves the DEM, whose posts span [4598800.5, 1089500.5, 4598838.5, 1089518.5]"), std::string::npos)
+        << m;
+  }
+}
+
+}  // namespace marssim::terrain

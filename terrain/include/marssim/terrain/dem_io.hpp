@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "marssim/terrain/height_grid.hpp"
@@ -29,8 +30,13 @@ struct DemLimits {
 /// valid post is refused with an InputError naming the file.
 /// `path` may be any GDAL path, /vsimem/ and /vsizip/ included.
 /// `progress` (optional) hears the fraction of the posts read so far.
+/// `covering` (optional): read only the posts whose cells cover that rectangle,
+/// with one post of margin, and only those count against `limits`; an
+/// InputError when the rectangle leaves the DEM's posts. The datum is then
+/// the mean of the posts read.
 HeightGrid LoadDem(const std::string& path, int band = 1, const DemLimits& limits = DemLimits{},
-                   const std::function<void(double fraction)>& progress = nullptr);
+                   const std::function<void(double fraction)>& progress = nullptr,
+                   const std::optional<MapRect>& covering = std::nullopt);
 
 /// What a DEM file's header says, read without its posts (`terrain info`).
 struct DemHeader {

@@ -10,6 +10,11 @@
 
 namespace marssim::terrain {
 
+/// A rectangle [west, east] × [south, north] in map coordinates.
+struct MapRect {
+  double west_m, south_m, east_m, north_m;
+};
+
 /// An allocator whose elements start uninitialised: a DEM's buffer of hundreds
 /// of millions of posts is written in full by its loader, so zero-filling it
 /// first would only double the memory traffic.

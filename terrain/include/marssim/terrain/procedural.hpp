@@ -56,6 +56,10 @@ HeightGrid GenerateTerrain(const TerrainGeneration& config);
 /// Adds craters, rocks and roughness to an existing grid (in place).
 void AddProceduralDetail(HeightGrid& grid, const ProceduralDetail& detail);
 
+/// Throws the InputError of a crop window [west, east] × [south, north] that
+/// leaves posts spanning `span` (both extents named: the user has only the numbers).
+void CheckWindowInside(double west_m, double south_m, double east_m, double north_m, const MapRect& span);
+
 /// Resamples `coarse` onto a finer grid covering [west, east] × [south, north]
 /// (map coordinates of the new posts) at `resolution_m`, on the coarse grid's
 /// triangles. Throws an InputError when the window leaves the coarse DEM or

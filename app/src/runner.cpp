@@ -56,6 +56,27 @@ void MakeDirs(const std::string& out) {
   }
 }
 
+/// The region the vehicles and their lasers reached, in map coordinates: every
+/// truth position grown by its vehicle's longest laser range and a margin.
+/// truth/terrain.tif covers it rather than the whole DEM.
+terrain::MapRect TouchedRegion(const World& w, const VehicleMotion& motion) {
+  constexpr double kMarginM = 10.0;
+  terrain::MapRect r{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+                     std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest()};
+  for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
+    double reach = kMarginM;
+    for (const LaserInstance& l : w.vehicles[v].lasers) reach = std::max(reach, kMarginM + l.model.config().max_range_m);
+    for (const vehicles::Waypoint& p : motion.truth(v).waypoints()) {
+      const Eigen::Vector3d p_M = w.frame.ToMap(p.X_NB.translation());
+      r.west_m = std::min(r.west_m, p_M.x() - reach);
+      r.east_m = std::max(r.east_m, p_M.x() + reach);
+      r.south_m = std::min(r.south_m, p_M.y() - reach);
+      r.north_m = std::max(r.north_m, p_M.y() + reach);
+    }
+  }
+  return r;
+}
+
 /// Where one vehicle's messages go: its sensor streams, with their true times,
 /// and — in stamp order, through the wire, as its on-board stack is handed
 /// them — its message record, records/<vehicle>.msgs.
@@ -258,7 +279,7 @@ void Simulation::State::Write() {
 
   products->WriteMerged();
   summary["merged_map_occupied_voxels"] = products->merged_map().occupied_leaf_count();
-  terrain::WriteDem(*w.grid, (out / "truth" / "terrain.tif").string());
+  terrain::WriteDem(*w.grid, (out / "truth" / "terrain.tif").string(), "GTiff", TouchedRegion(w, motion));
   if (!w.meshes_M.empty()) {  // an empty PLY would be no mesh at all (mesh readers refuse it)
     terrain::TriangleMesh all_meshes;
     for (const auto& m : w.meshes_M) terrain::Append(all_meshes, m);

@@ -314,13 +314,31 @@ HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& lim
   return HeightGrid(w, h, georef, datum, std::move(heights));
 }
 
-void WriteDem(const HeightGrid& grid, const std::string& path, const std::string& driver_name) {
+void WriteDem(const HeightGrid& grid, const std::string& path, const std::string& driver_name,
+              const std::optional<MapRect>& within) {
   InitGdal();
   GDALDriver* driver = GetGDALDriverManager()->GetDriverByName(driver_name.c_str());
   if (!driver) throw InputError("GDAL driver '" + driver_name + "' is not available");
-  const int w = grid.width();
-  const int h = grid.height();
-  const GridGeoref& g = grid.georef();
+  // The posts to write: columns [i0, i0 + w), grid rows [j0, j0 + h).
+  int i0 = 0, j0 = 0, w = grid.width(), h = grid.height();
+  if (within) {
+    const GridGeoref& full = grid.georef();
+    auto first = [](double edge, double origin, double step, int n) {
+      return std::clamp(static_cast<int>(std::ceil((edge - origin) / step - 1e-9)), 0, n - 2);
+    };
+    auto last = [](double edge, double origin, double step, int n) {
+      return std::clamp(static_cast<int>(std::floor((edge - origin) / step + 1e-9)), 1, n - 1);
+    };
+    i0 = first(within->west_m, full.west_m, full.spacing_x_m, grid.width());
+    j0 = first(within->south_m, full.south_m, full.spacing_y_m, grid.height());
+    w = std::max(2, last(within->east_m, full.west_m, full.spacing_x_m, grid.width()) - i0 + 1);
+    h = std::max(2, last(within->north_m, full.south_m, full.spacing_y_m, grid.height()) - j0 + 1);
+    w = std::min(w, grid.width() - i0);
+    h = std::min(h, grid.height() - j0);
+  }
+  GridGeoref g = grid.georef();
+  g.west_m += i0 * g.spacing_x_m;
+  g.south_m += j0 * g.spacing_y_m;
   if (driver_name == "ISIS3" && g.spacing_x_m != g.spacing_y_m) {
     throw InputError(path + ": ISIS3 cubes need square posts, got " + std::to_string(g.spacing_x_m) + " x " +
                      std::to_string(g.spacing_y_m) + " m");
@@ -341,9 +359,10 @@ void WriteDem(const HeightGrid& grid, const std::string& path, const std::string
   for (int r0 = 0; r0 < h; r0 += strip) {
     const int n = std::min(strip, h - r0);
     for (int r = 0; r < n; ++r) {
-      const int j = h - 1 - (r0 + r);
-      for (int i = 0; i < w; ++i) {
-        rows[static_cast<std::size_t>(r) * w + i] =
+      const int j = j0 + h - 1 - (r0 + r);
+      for (int k = 0; k < w; ++k) {
+        const int i = i0 + k;
+        rows[static_cast<std::size_t>(r) * w + k] =
             grid.valid(i, j) ? static_cast<float>(grid.elevation_m(i, j)) : static_cast<float>(kNoDataValue);
       }
     }

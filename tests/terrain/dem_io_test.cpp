@@ -248,7 +248,9 @@ TEST(LoadDem, ACoveringWindowReadsOnlyThePostsUnderIt) {
       const auto a = part.ElevationAt(part.east_m(i), part.north_m(j));
       const auto b = full.ElevationAt(part.east_m(i), part.north_m(j));
       ASSERT_EQ(a.has_value(), b.has_value()) << i << " " << j;
-      if (a) EXPECT_NEAR(*a, *b, 1e-3) << i << " " << j;
+      if (a) {
+        EXPECT_NEAR(*a, *b, 1e-3) << i << " " << j;
+      }
     }
   }
 }
@@ -264,6 +266,30 @@ TEST(LoadDem, ACoveringWindowThatLeavesTheDemNamesBothExtents) {
     EXPECT_NE(m.find("leaves the DEM, whose posts span [4598800.5, 1089500.5, 4598838.5, 1089518.5]"), std::string::npos)
         << m;
   }
+}
+
+// A run writes only the region its vehicles reached: the posts inside the
+// rectangle, with their georeference, and nothing copied.
+TEST(WriteDem, WithinARectangleWritesOnlyThePostsInsideIt) {
+  TempDir dir;
+  const HeightGrid whole = MarsPlane();
+  WriteDem(whole, dir / "part.tif", "GTiff", MapRect{4598806.0, 1089503.0, 4598816.9, 1089511.0});
+  const HeightGrid part = LoadDem(dir / "part.tif");
+  EXPECT_EQ(part.width(), 6);   // posts 3 … 8 of the whole: 4598806.5 … 4598816.5
+  EXPECT_EQ(part.height(), 4);  // posts 2 … 5: 1089504.5 … 1089510.5
+  EXPECT_DOUBLE_EQ(part.georef().west_m, 4598806.5);
+  EXPECT_DOUBLE_EQ(part.georef().south_m, 1089504.5);
+  for (int j = 0; j < part.height(); ++j) {
+    for (int i = 0; i < part.width(); ++i) {
+      ASSERT_EQ(part.valid(i, j), whole.valid(i + 3, j + 2)) << i << " " << j;  // the hole (3, 4) comes along
+      if (part.valid(i, j)) {
+        EXPECT_NEAR(part.elevation_m(i, j), whole.elevation_m(i + 3, j + 2), 1e-3);
+      }
+    }
+  }
+  // A rectangle off the grid still writes a valid DEM: the 2 x 2 posts at its nearest corner.
+  WriteDem(whole, dir / "corner.tif", "GTiff", MapRect{4599000.0, 1089600.0, 4599100.0, 1089700.0});
+  EXPECT_EQ(LoadDem(dir / "corner.tif").width(), 2);
 }
 
 }  // namespace marssim::terrain

@@ -54,7 +54,10 @@ DemHeader CheckDem(const std::string& path, int band = 1, const DemLimits& limit
 
 /// Writes absolute elevations as float32 with the grid's CRS and geotransform.
 /// `driver` is a GDAL driver that can create files: "GTiff", "ISIS3" or "PDS4".
-void WriteDem(const HeightGrid& grid, const std::string& path, const std::string& driver = "GTiff");
+/// `within` (optional): only the posts inside that rectangle (at least 2 x 2,
+/// clamped to the grid), without copying the grid.
+void WriteDem(const HeightGrid& grid, const std::string& path, const std::string& driver = "GTiff",
+              const std::optional<MapRect>& within = std::nullopt);
 
 /// The CRS name of a WKT string ("unknown" when empty or unparsable).
 std::string CrsName(const std::string& wkt);

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "marssim/core/error.hpp"
+#include "marssim/core/parallel.hpp"
 
 namespace marssim::terrain {
 namespace {
@@ -57,7 +58,10 @@ void RayScene::AddTerrain(const HeightGrid& grid) {
   ThrowIfDeviceError(device_, "allocate the terrain vertex buffer");
   auto* v = static_cast<float*>(rtcGetBufferData(vertices));
   const Eigen::Vector3d& o = frame_.origin_M();
-  for (int j = 0; j < h; ++j) {
+  // Rows in parallel: each vertex depends on its post alone, and first touching
+  // the buffer's pages (gigabytes on a HiRISE-size DTM) is half the cost.
+  core::ParallelFor(static_cast<std::size_t>(h), [&](std::size_t row) {
+    const int j = static_cast<int>(row);
     const double north = grid.north_m(j) - o.y();
     for (int i = 0; i < w; ++i) {
       float* p = v + 3 * (static_cast<std::size_t>(j) * w + i);
@@ -66,7 +70,7 @@ void RayScene::AddTerrain(const HeightGrid& grid) {
       p[1] = static_cast<float>(grid.east_m(i) - o.x());
       p[2] = static_cast<float>(-(grid.datum_m() + height - o.z()));
     }
-  }
+  });
   std::vector<RTCGrid> tiles;
   std::vector<unsigned> holed_triangles;  // index triples
   auto id = [w](int i, int j) { return static_cast<unsigned>(j * w + i); };

@@ -36,7 +36,7 @@ namespace fs = std::filesystem;
 constexpr Time kChunk = core::kNanosecondsPerSecond;  // sim time simulated per parallel batch
 
 /// Wheel or rotor states of a physics vehicle at 100 Hz.
-void WriteStates(const std::string& path, const StateLog& log) {
+void WriteStates(const std::string& path, const vehicles::StateLog& log) {
   const OutputFile f = CreateOutputFile(path);
   std::fprintf(f.get(), "t_true_s");
   for (const auto& c : log.header) std::fprintf(f.get(), ",%s", c.c_str());

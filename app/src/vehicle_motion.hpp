@@ -3,19 +3,12 @@
 // vehicles with a mission stepped by the fleet one physics step at a time.
 // Private to the Simulation.
 #include <memory>
-#include <optional>
 #include <vector>
 
 #include "marssim/app/world.hpp"
 #include "marssim/vehicles/fleet.hpp"
 
 namespace marssim::app {
-
-/// A fleet vehicle's wheel or rotor states, at 100 Hz (states/<vehicle>.csv).
-struct StateLog {
-  std::vector<std::string> header;  // columns after t_true_s
-  std::vector<std::vector<double>> rows;
-};
 
 class VehicleMotion {
  public:
@@ -27,28 +20,25 @@ class VehicleMotion {
   /// Steps the fleet until every truth is final up to t (clamped to the end).
   void AdvanceTo(core::Time t);
   /// Vehicle v's truth (X_NB), final up to the time advanced to.
-  const vehicles::Trajectory& truth(std::size_t v) const { return truth_[v]; }
+  const vehicles::Trajectory& truth(std::size_t v) const;
   bool has_mission(std::size_t v) const { return fleet_index_[v] != kNone; }
-  /// For a vehicle with a mission: its states and mission figures so far.
-  const StateLog& states(std::size_t v) const { return states_[fleet_index_[v]]; }
+  /// For a vehicle with a mission: its wheel or rotor states and mission figures so far.
+  const vehicles::StateLog& states(std::size_t v) const { return log_->states(fleet_index_[v]); }
   vehicles::MissionFigures figures(std::size_t v) const { return fleet_->Figures(fleet_index_[v]); }
   /// Faults so far: the scripted routes' first, then the fleet's by vehicle.
   std::vector<Fault> faults() const;
 
  private:
   static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
-  void Record();
 
   const World& w_;
   core::Time end_;
-  std::vector<vehicles::Trajectory> truth_;
+  std::vector<vehicles::Trajectory> scripted_;  // per vehicle; unused for fleet vehicles
   std::vector<Fault> scripted_faults_;
   std::vector<std::size_t> fleet_index_, fleet_vehicle_;  // vehicle -> fleet member, and back
   std::unique_ptr<vehicles::PhysicsWorld> physics_;
   std::unique_ptr<vehicles::Fleet> fleet_;
-  std::vector<StateLog> states_;  // per fleet member
-  std::int64_t steps_ = 0;
-  int state_every_ = 1;
+  std::unique_ptr<vehicles::FleetLog> log_;
 };
 
 }  // namespace marssim::app

@@ -111,7 +111,7 @@ TEST(Quadrotor, HoverThrustEqualsWeightAndRotorSpeedScalesAsSqrtGOverRho) {
     s.mission = {MissionWaypoint{Eigen::Vector2d::Zero(), 1.0, 3.0, 0.0}};
     const auto runs = SimulateMissions(scene.world, {s}, 8.0, 1000.0);
     ASSERT_TRUE(runs[0].faults.empty());
-    const auto& row = runs[0].state_rows.back();
+    const auto& row = runs[0].states.rows.back();
     const double thrust = row[5] + row[6] + row[7] + row[8];
     const double weight = std::get<QuadrotorParams>(s.params).mass_kg * planet->surface_gravity_mps2;
     omega[k++] = 0.25 * (row[1] + row[2] + row[3] + row[4]);

@@ -51,7 +51,7 @@ struct Fleet::Member {
 
 Fleet::Fleet(PhysicsWorld& physics, std::vector<VehicleSpec> specs, double rate_hz)
     : physics_(physics), ground_(physics.grid(), physics.frame()), step_(core::FromSeconds(1.0 / rate_hz)),
-      dt_(1.0 / rate_hz) {
+      rate_hz_(rate_hz), dt_(1.0 / rate_hz) {
   const core::Planet& planet = physics.planet();
   const double rho = core::Atmosphere(planet, physics.frame().origin_M().z()).density_kgpm3;
   for (VehicleSpec& spec : specs) {
@@ -160,31 +160,44 @@ MissionFigures Fleet::Figures(std::size_t k) const {
   return {p.cross_track_rms_m(), p.cross_track_max_m(), m.ugv ? m.ugv->energy_j() : m.quad->energy_j(), p.done()};
 }
 
+FleetLog::FleetLog(const Fleet& fleet, core::Time end)
+    : end_(end), state_every_(std::max(1, static_cast<int>(std::lround(fleet.physics_rate_hz() / kStateRateHz)))) {
+  for (std::size_t k = 0; k < fleet.size(); ++k) {
+    truth_.emplace_back(std::vector<Waypoint>{{fleet.time(), fleet.X_NB(k)}});
+    states_.push_back({fleet.state_header(k), {}});
+  }
+  Record(fleet);
+}
+
+void FleetLog::Record(const Fleet& fleet) {
+  const Time t = fleet.time();
+  if (t > end_) return;
+  for (std::size_t k = 0; k < fleet.size(); ++k) {
+    if (t > truth_[k].end_time()) truth_[k].Append({t, fleet.X_NB(k)});
+    if (steps_ % state_every_ != 0) continue;
+    std::vector<double> row{core::ToSeconds(t)};
+    const std::vector<double> state = fleet.StateRow(k);
+    row.insert(row.end(), state.begin(), state.end());
+    states_[k].rows.push_back(std::move(row));
+  }
+  ++steps_;
+}
+
 std::vector<VehicleRun> SimulateMissions(PhysicsWorld& world, const std::vector<VehicleSpec>& specs, double duration_s,
                                          double rate_hz, const std::function<void(double)>& progress) {
   Fleet fleet(world, specs, rate_hz);
-  std::vector<VehicleRun> runs(specs.size());
   const Time end = core::FromSeconds(duration_s);
-  const int state_every = std::max(1, static_cast<int>(std::lround(rate_hz / kStateRateHz)));
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    runs[k].state_header = fleet.state_header(k);
-    runs[k].truth.reserve(static_cast<std::size_t>(end / fleet.step()) + 2);
-  }
-  for (std::int64_t n = 0; fleet.time() <= end; ++n) {
+  FleetLog log(fleet, end);
+  while (fleet.time() < end) {
     const Time t = fleet.time();
-    for (std::size_t k = 0; k < runs.size(); ++k) {
-      runs[k].truth.push_back({t, fleet.X_NB(k)});
-      if (n % state_every != 0) continue;
-      std::vector<double> row{core::ToSeconds(t)};
-      const std::vector<double> state = fleet.StateRow(k);
-      row.insert(row.end(), state.begin(), state.end());
-      runs[k].state_rows.push_back(std::move(row));
-    }
-    if (t == end) break;
     fleet.Step();
+    log.Record(fleet);
     if (progress && t % core::kNanosecondsPerSecond < fleet.step()) progress(core::ToSeconds(t));
   }
+  std::vector<VehicleRun> runs(specs.size());
   for (std::size_t k = 0; k < runs.size(); ++k) {
+    runs[k].truth = log.truth(k).waypoints();
+    runs[k].states = log.states(k);
     runs[k].faults = fleet.faults(k);
     runs[k].figures = fleet.Figures(k);
   }

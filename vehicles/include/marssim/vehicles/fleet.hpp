@@ -45,6 +45,7 @@ class Fleet {
   const VehicleSpec& spec(std::size_t k) const;
   core::Time time() const { return t_; }   // truth time of the current state
   core::Time step() const { return step_; }
+  double physics_rate_hz() const { return rate_hz_; }
 
   /// Vehicle k's true state now, in W.
   FollowedState Truth(std::size_t k) const;
@@ -73,15 +74,39 @@ class Fleet {
   TerrainSurface ground_;
   std::vector<std::unique_ptr<Member>> members_;
   core::Time t_ = 0, step_;
-  double dt_;
+  double rate_hz_, dt_;
 };
 
-/// What a vehicle did in SimulateMissions: truth at the physics rate, its
-/// wheel or rotor states at 100 Hz, its faults and its mission figures.
+/// A fleet member's wheel or rotor states at 100 Hz (states/<vehicle>.csv).
+struct StateLog {
+  std::vector<std::string> header;         // the columns after t_s
+  std::vector<std::vector<double>> rows;   // t_s, then the columns
+};
+
+/// What a fleet did, recorded at every physics step: each member's truth X_NB
+/// (body forward-right-down, in N) and its states at 100 Hz.
+class FleetLog {
+ public:
+  /// Records the fleet's start; times past `end` are never recorded (a last
+  /// step past an end that is no whole number of steps).
+  FleetLog(const Fleet& fleet, core::Time end);
+  /// Records the fleet's state now: call after each Step.
+  void Record(const Fleet& fleet);
+  const Trajectory& truth(std::size_t k) const { return truth_.at(k); }
+  const StateLog& states(std::size_t k) const { return states_.at(k); }
+
+ private:
+  core::Time end_;
+  int state_every_;
+  std::int64_t steps_ = 0;
+  std::vector<Trajectory> truth_;
+  std::vector<StateLog> states_;
+};
+
+/// What a vehicle did in SimulateMissions.
 struct VehicleRun {
-  std::vector<Waypoint> truth;            // X_NB, body forward-right-down, in N
-  std::vector<std::string> state_header;  // columns of state_rows after t_s
-  std::vector<std::vector<double>> state_rows;
+  std::vector<Waypoint> truth;  // X_NB at the physics rate
+  StateLog states;
   std::vector<VehicleFault> faults;
   MissionFigures figures;
 };

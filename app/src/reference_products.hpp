@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "marssim/app/evaluation.hpp"
+#include "marssim/app/latest_scan.hpp"
 #include "marssim/app/outputs.hpp"
-#include "marssim/app/runner.hpp"
 #include "marssim/app/world.hpp"
 #include "marssim/estimation/occupancy_mapper.hpp"
 #include "scans.hpp"

@@ -6,18 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "marssim/app/latest_scan.hpp"
 #include "marssim/app/world.hpp"
 #include "marssim/core/time.hpp"
 #include "marssim/estimation/occupancy_mapper.hpp"
 
 namespace marssim::app {
-
-/// The latest scan of one laser: where it was taken and the points it saw (N).
-struct LatestScan {
-  core::Time t_first = -1;  // -1: no scan yet
-  Eigen::Vector3d origin_N = Eigen::Vector3d::Zero();
-  std::vector<Eigen::Vector3d> points_N;
-};
 
 /// The mutable state of one run of a world (MuJoCo's mjData; the World is its
 /// mjModel): the vehicles' bodies and truth, their clocks, the scans simulated

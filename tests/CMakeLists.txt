@@ -42,7 +42,7 @@ set_tests_properties(support_warning_guard_fails_on_warning PROPERTIES WILL_FAIL
 add_test(NAME support_warning_guard_passes_expected
          COMMAND support_warning_guard_test --gtest_filter=WarningGuard.ExpectedWarningPasses)
 
-foreach(t time rotation frames random yaml_reader parallel pose_track atmosphere text_fields error)
+foreach(t time rotation frames random yaml_reader yaml_override parallel pose_track atmosphere text_fields error)
   marssim_test(core_${t}_test SOURCES core/${t}_test.cpp LIBS marssim::core)
 endforeach()
 marssim_test(comm_laser_scan_test SOURCES comm/laser_scan_test.cpp LIBS marssim::comm)
@@ -103,8 +103,21 @@ foreach(t scene_config runner evaluation outputs cli bad_input_catalogue render_
   marssim_test(app_${t}_test SOURCES app/${t}_test.cpp LIBS marssim::app)
 endforeach()
 # Units private to the runner (app/src), tested through their own headers.
-marssim_test(app_inertial_sensors_test SOURCES app/inertial_sensors_test.cpp LIBS marssim::app)
-target_include_directories(app_inertial_sensors_test PRIVATE ${PROJECT_SOURCE_DIR}/app/src)
+foreach(t inertial_sensors sweep_plan process_pool aggregate slurm_sweep svg_plot report)
+  marssim_test(app_${t}_test SOURCES app/${t}_test.cpp LIBS marssim::app)
+  target_include_directories(app_${t}_test PRIVATE ${PROJECT_SOURCE_DIR}/app/src)
+endforeach()
+target_compile_definitions(app_report_test PRIVATE MARSSIM_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+# MCAP files read back by a reader written apart from the writer.
+add_library(marssim_mcap_support STATIC support/mcap_reader.cpp)
+target_include_directories(marssim_mcap_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(marssim_mcap_support PUBLIC marssim::comm)
+foreach(t mcap_writer mcap_export)
+  marssim_test(app_${t}_test SOURCES app/${t}_test.cpp LIBS marssim::app marssim_mcap_support)
+  target_include_directories(app_${t}_test PRIVATE ${PROJECT_SOURCE_DIR}/app/src)
+endforeach()
+# `marssim sweep` and `marssim aggregate` end to end, on a scene of a fraction of a second.
+marssim_test(app_sweep_command_test SOURCES app/sweep_command_test.cpp LIBS marssim::app)
 # Rendering: pure parsers, then scene graphs drawn off-screen (no DISPLAY, Mesa's llvmpipe).
 add_library(marssim_image_support STATIC support/image_support.cpp)
 target_include_directories(marssim_image_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)

@@ -5,7 +5,7 @@
 # file:line (-g1). Any sanitizer report fails the test that caused it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash tools/install-deps.sh
+bash tools/install-deps.sh --tests
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Release -DMARSSIM_SANITIZE=ON \
   -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG"
 cmake --build build-sanitize -j"$(nproc)"

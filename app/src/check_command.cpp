@@ -11,11 +11,17 @@
 
 namespace marssim::app {
 
-void CheckCommand(const std::string& scene) {
-  const SceneConfig c = LoadScene(scene);
+void CheckCommand(const std::string& scene, const std::vector<core::YamlOverride>& overrides) {
+  const SceneConfig c = LoadScene(scene, overrides);
   std::cout << c.file << ": scene '" << c.name << "' is valid\n"
             << "  " << c.planet << ", seed " << c.seed << ", " << c.duration_s << " s, physics at " << c.physics_rate_hz
-            << " Hz\n  terrain: ";
+            << " Hz\n";
+  if (!c.overrides.empty()) {
+    std::cout << "  overrides:";
+    for (const core::YamlOverride& o : c.overrides) std::cout << " " << o.Text();
+    std::cout << "\n";
+  }
+  std::cout << "  terrain: ";
   if (c.terrain.dem_path.empty()) {
     std::cout << "generated, " << c.terrain.generate.size_x_m << " x " << c.terrain.generate.size_y_m << " m at "
               << c.terrain.generate.resolution_m << " m posts\n";

@@ -17,6 +17,7 @@
 #include "marssim/core/sanitizer_options.hpp"
 #include "marssim/app/commands.hpp"
 #include "marssim/core/error.hpp"
+#include "marssim/core/text_fields.hpp"
 #include "marssim/render/commands.hpp"
 
 namespace {
@@ -50,21 +51,31 @@ CLI::Option* AddSeed(CLI::App* app, Target& target, const std::string& help) {
   return app
       ->add_option_function<std::string>(
           "--seed",
-          [&target](const std::string& text) {
-            errno = 0;
-            char* end = nullptr;
-            const long long v = std::strtoll(text.c_str(), &end, 10);
-            if (text.empty() || text[0] == '-' || text[0] == '+' || *end != '\0' || errno == ERANGE || v < 0) {
-              throw marssim::core::InputError("--seed '" + text + "': expected an integer in [0, 9223372036854775807]");
-            }
-            target = static_cast<std::uint64_t>(v);
-          },
+          [&target](const std::string& text) { target = marssim::core::ParseSeed(text, "--seed"); },
           help)
       ->type_name("INT in [0, 2^63-1]");
 }
 
+/// `--set KEY=VALUE`, repeatable: scene values overridden before the strict loader reads them.
+CLI::Option* AddOverrides(CLI::App* app, std::vector<marssim::core::YamlOverride>& target) {
+  return app
+      ->add_option_function<std::vector<std::string>>(
+          "--set",
+          [&target](const std::vector<std::string>& texts) {
+            for (const std::string& t : texts) target.push_back(marssim::core::ParseOverride(t));
+          },
+          "Override a scene value, e.g. --set vehicles[0].lasers[0].turret_period_s=2 (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->take_all()
+      ->allow_extra_args(false);
+}
+
 struct Cli {
   RunCommandOptions run;
+  SweepOptions sweep;
+  std::string aggregate_dir;
+  std::string export_run, export_out;
+  std::string report_dir, report_out;
   ScanOptions scan;
   std::string noise = "on";
   std::string info_file;
@@ -116,11 +127,57 @@ void AddBaro(CLI::App& app, Cli& cli) {
 void AddRun(CLI::App& app, Cli& cli) {
   auto* c = app.add_subcommand("run", "Run a scene headless and write its outputs (docs/outputs.md)");
   c->add_option("scene", cli.run.scene, "Scene file (docs/scene-format.md)")->required();
+  AddOverrides(c, cli.run.overrides);
   c->add_option("--out", cli.run.out, "Output folder (created)")->required();
   AddSeed(c, cli.run.seed, "Override the scene's seed");
   c->add_flag("!--no-progress", cli.run.progress, "No progress line on the terminal");
   c->add_flag("--force", cli.run.force, "Replace an earlier run's outputs in a non-empty --out (removes only what marssim writes)");
   c->callback([&] { RunCommand(cli.run); });
+}
+
+void AddSweep(CLI::App& app, Cli& cli) {
+  auto* c = app.add_subcommand("sweep", "Run a scene over seeds and variants on a process pool, then aggregate (docs/sweeps.md)");
+  c->add_option("scene", cli.sweep.scene, "Scene file (docs/scene-format.md)")->required();
+  c->add_option("--out", cli.sweep.out, "Sweep folder: one run folder per (variant, seed), sweep.json, aggregate.csv/.json")
+      ->required();
+  c->add_option_function<std::string>("--seeds", [&](const std::string& s) { cli.sweep.seeds = s; },
+                                      "A-B or S1,S2,... (default: the scene's seed)")
+      ->type_name("SEEDS");
+  AddOverrides(c, cli.sweep.set);
+  c->add_option("--vary", cli.sweep.vary, "KEY=V1,V2,...: one variant per value (several --vary: every combination)")
+      ->type_name("KEY=V1,V2,...")
+      ->take_all()
+      ->allow_extra_args(false);
+  auto* jobs = c->add_option("--jobs", cli.sweep.jobs, "Runs at a time; each gets MARSSIM_THREADS = cores / jobs (default 1)")
+                   ->check(CLI::Range(1, 1024));
+  c->add_flag("--slurm", cli.sweep.slurm,
+              "Submit the runs as one Slurm job array and an aggregation job; must come last: every argument after it "
+              "goes to sbatch")
+      ->excludes(jobs);
+  c->callback([&] {
+    cli.sweep.version = MARSSIM_VERSION;
+    SweepCommand(cli.sweep);
+  });
+  std::string* dir = &cli.aggregate_dir;
+  app.add_subcommand("aggregate", "Recompute a sweep folder's aggregate.csv and aggregate.json from its run folders")
+      ->callback([dir] { AggregateCommand(*dir); })
+      ->add_option("dir", *dir, "Sweep folder (written by marssim sweep)")
+      ->required();
+}
+
+void AddExport(CLI::App& app, Cli& cli) {
+  auto* e = app.add_subcommand("export", "Convert a finished run to another format")->require_subcommand(1);
+  auto* m = e->add_subcommand("mcap", "The run as one MCAP file that Foxglove opens (docs/outputs.md, MCAP export)");
+  m->add_option("run_dir", cli.export_run, "Run folder (written by marssim run)")->required();
+  m->add_option("--out", cli.export_out, "MCAP file to write")->required();
+  m->callback([&] { ExportMcapCommand(cli.export_run, cli.export_out); });
+}
+
+void AddReport(CLI::App& app, Cli& cli) {
+  auto* r = app.add_subcommand("report", "One self-contained HTML report of a run folder or a sweep folder");
+  r->add_option("dir", cli.report_dir, "Run folder (marssim run) or sweep folder (marssim sweep)")->required();
+  r->add_option("--out", cli.report_out, "HTML file to write")->required();
+  r->callback([&] { ReportCommand(cli.report_dir, cli.report_out); });
 }
 
 void AddScan(CLI::App& app, Cli& cli) {
@@ -214,11 +271,15 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("marssim ") + MARSSIM_VERSION + " (git " + MARSSIM_GIT_REVISION + ")");
   Cli cli;
   AddRun(app, cli);
+  AddSweep(app, cli);
+  AddExport(app, cli);
+  AddReport(app, cli);
   std::string check_scene;
-  app.add_subcommand("check", "Load and validate a scene and print what it would run; runs nothing")
-      ->callback([&] { CheckCommand(check_scene); })
-      ->add_option("scene", check_scene, "Scene file (docs/scene-format.md)")
-      ->required();
+  std::vector<marssim::core::YamlOverride> check_overrides;
+  auto* check = app.add_subcommand("check", "Load and validate a scene and print what it would run; runs nothing");
+  check->callback([&] { CheckCommand(check_scene, check_overrides); });
+  check->add_option("scene", check_scene, "Scene file (docs/scene-format.md)")->required();
+  AddOverrides(check, check_overrides);
   app.add_subcommand("presets", "List the vehicle and sensor presets a scene can name, with their figures")
       ->callback(PrintPresets);
   AddScan(app, cli);
@@ -229,18 +290,35 @@ int main(int argc, char** argv) {
   AddRender(app, cli);
   app.add_subcommand("view", "Watch and steer a scene in a window (marssim view SCENE --help for its options)")
       ->allow_extras();
-  if (argc > 1 && argv[1][0] != '-') {
-    // CLI11 alone would say "A subcommand is required", which names nothing.
-    std::string names;
-    bool known = false;
-    for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; })) {
-      names += (names.empty() ? "" : ", ") + c->get_name();
-      known = known || c->get_name() == argv[1];
+  // `sweep ... --slurm [SBATCH OPTIONS]`: what follows --slurm is sbatch's, not ours.
+  if (argc > 1 && std::string(argv[1]) == "sweep") {
+    for (int i = 2; i < argc; ++i) {
+      if (std::string(argv[i]) != "--slurm") continue;
+      cli.sweep.sbatch_options.assign(argv + i + 1, argv + argc);
+      argc = i + 1;
+      break;
     }
-    if (!known) {
-        std::cerr << "marssim: error: unknown command '" << argv[1] << "' (commands: " << names << "; marssim --help)\n";
+  }
+  // CLI11 alone would say "A subcommand is required", which names nothing: an
+  // unknown command, or an unknown command of a group (imu, terrain, bench, export), is named.
+  const CLI::App* group = &app;
+  std::string path = "command";
+  for (int level = 1; level < argc && argv[level][0] != '-'; ++level) {
+    const auto commands = group->get_subcommands([](const CLI::App*) { return true; });
+    if (commands.empty()) break;
+    std::string names;
+    const CLI::App* found = nullptr;
+    for (const CLI::App* c : commands) {
+      names += (names.empty() ? "" : ", ") + c->get_name();
+      if (c->get_name() == argv[level]) found = c;
+    }
+    if (!found) {
+      std::cerr << "marssim: error: unknown " << path << " '" << argv[level] << "' (" << path << "s: " << names
+                << "; marssim --help)\n";
       return 2;
     }
+    path = "'" + found->get_name() + "' command";
+    group = found;
   }
   try {
     app.parse(argc, argv);

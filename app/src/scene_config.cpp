@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "marssim/core/error.hpp"
+#include "marssim/core/random.hpp"
 #include "marssim/core/rotation.hpp"
 #include "marssim/core/yaml_reader.hpp"
 #include "marssim/sensors/barometer.hpp"
@@ -348,10 +349,24 @@ SceneConfig ReadScene(const YamlReader& r, const std::string& path) {
 
 }  // namespace
 
-SceneConfig LoadScene(const std::string& path) { return ReadScene(YamlReader::LoadFile(path), path); }
+SceneConfig LoadScene(const std::string& path, const std::vector<core::YamlOverride>& overrides) {
+  return ParseScene(YamlReader::FileText(path), path, overrides);
+}
 
-SceneConfig ParseScene(const std::string& yaml_text, const std::string& path) {
-  return ReadScene(YamlReader::Parse(yaml_text, path), path);
+SceneConfig ParseScene(const std::string& yaml_text, const std::string& path,
+                       const std::vector<core::YamlOverride>& overrides) {
+  SceneConfig s = ReadScene(YamlReader::Parse(yaml_text, path, overrides), path);
+  s.overrides = overrides;
+  s.hash = SceneHash(yaml_text, overrides);
+  return s;
+}
+
+std::string SceneHash(const std::string& yaml_text, const std::vector<core::YamlOverride>& overrides) {
+  std::string identity = yaml_text;
+  for (const core::YamlOverride& o : overrides) identity += "\n" + o.Text();
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(core::StableHash(identity)));
+  return hex;
 }
 
 }  // namespace marssim::app

@@ -19,6 +19,9 @@ nlohmann::ordered_json SceneJson(const World& w) {
   nlohmann::ordered_json j;
   j["scene"] = w.config.name;
   j["scene_file"] = w.config.file;
+  j["scene_hash"] = w.config.hash;
+  j["overrides"] = nlohmann::ordered_json::array();
+  for (const core::YamlOverride& o : w.config.overrides) j["overrides"].push_back(o.Text());
   j["seed"] = w.config.seed;
   j["planet"] = w.planet->name;
   j["map_crs"] = terrain::CrsName(w.grid->georef().crs_wkt);

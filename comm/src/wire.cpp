@@ -156,7 +156,7 @@ Message ReadPayload(std::uint8_t type, Reader& r) {
 
 }  // namespace
 
-std::uint32_t Crc32(const std::uint8_t* data, std::size_t size) {
+std::uint32_t Crc32(const std::uint8_t* data, std::size_t size, std::uint32_t previous) {
   static const std::array<std::uint32_t, 256> table = [] {
     std::array<std::uint32_t, 256> t{};
     for (std::uint32_t i = 0; i < 256; ++i) {
@@ -166,7 +166,7 @@ std::uint32_t Crc32(const std::uint8_t* data, std::size_t size) {
     }
     return t;
   }();
-  std::uint32_t crc = 0xFFFFFFFFu;
+  std::uint32_t crc = previous ^ 0xFFFFFFFFu;
   for (std::size_t i = 0; i < size; ++i) crc = table[(crc ^ data[i]) & 0xFF] ^ (crc >> 8);
   return crc ^ 0xFFFFFFFFu;
 }

@@ -1,7 +1,10 @@
 #include "marssim/core/text_fields.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "marssim/core/error.hpp"
@@ -35,6 +38,17 @@ std::vector<double> ParseNumberList(const std::string& text, const std::string& 
     values.push_back(v);
   }
   return values;
+}
+
+std::uint64_t ParseSeed(const std::string& text, const std::string& option) {
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  // strtoll alone would take "-1", "+1" and " 1".
+  if (text.empty() || !std::isdigit(static_cast<unsigned char>(text[0])) || *end != '\0' || errno == ERANGE || v < 0) {
+    throw InputError(option + " '" + text + "': expected an integer in [0, 9223372036854775807]");
+  }
+  return static_cast<std::uint64_t>(v);
 }
 
 }  // namespace marssim::core

@@ -13,7 +13,12 @@ namespace {
 std::string Position(const std::string& file, const YAML::Mark& mark) {
   std::ostringstream s;
   s << file;
-  if (mark.line >= 0) s << ":" << mark.line + 1 << ":" << mark.column + 1;
+  // Every parsed node has a position; only an override's nodes have none.
+  if (mark.line >= 0) {
+    s << ":" << mark.line + 1 << ":" << mark.column + 1;
+  } else {
+    s << " (command-line override)";
+  }
   return s.str();
 }
 
@@ -32,17 +37,22 @@ std::string RangeText(double lo, double hi) {
 
 }  // namespace
 
-YamlReader YamlReader::LoadFile(const std::string& path) {
+std::string YamlReader::FileText(const std::string& path) {
   // yaml-cpp reads a folder as a stream that fails mid-read ("basic_filebuf::underflow").
   if (std::filesystem::is_directory(path)) throw InputError(path + ": is a folder, expected a YAML scene file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file");
   std::ostringstream text;
   text << in.rdbuf();
-  return Parse(text.str(), path);
+  return text.str();
 }
 
-YamlReader YamlReader::Parse(const std::string& text, const std::string& file_name) {
+YamlReader YamlReader::LoadFile(const std::string& path, const std::vector<YamlOverride>& overrides) {
+  return Parse(FileText(path), path, overrides);
+}
+
+YamlReader YamlReader::Parse(const std::string& text, const std::string& file_name,
+                             const std::vector<YamlOverride>& overrides) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -51,6 +61,7 @@ YamlReader YamlReader::Parse(const std::string& text, const std::string& file_na
   }
   auto file = std::make_shared<const std::string>(file_name);
   if (!root.IsMap()) throw InputError(file_name + ": expected a YAML mapping at the top level");
+  for (const YamlOverride& o : overrides) ApplyOverride(root, o);
   return YamlReader(root, file, "", root.Mark());
 }
 
@@ -81,7 +92,7 @@ std::string YamlReader::Where(const std::string& key) const {
   YAML::Mark mark = mark_;
   for (const auto& kv : node_) {
     if (kv.first.Scalar() == key) {
-      mark = kv.second.Mark().line >= 0 ? kv.second.Mark() : kv.first.Mark();
+      mark = kv.second.Mark();  // none when an override gave the value: Position says so
       break;
     }
   }

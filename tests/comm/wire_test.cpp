@@ -84,7 +84,10 @@ TEST(Wire, RejectsOversizedFramesAndBadFieldsEvenWithAValidCrc) {
 
 TEST(Wire, Crc32MatchesTheStandardCheckValue) {
   const std::string check = "123456789";
-  EXPECT_EQ(Crc32(reinterpret_cast<const std::uint8_t*>(check.data()), check.size()), 0xCBF43926u);
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(check.data());
+  EXPECT_EQ(Crc32(bytes, check.size()), 0xCBF43926u);
+  // Piece by piece, continuing from the CRC so far.
+  EXPECT_EQ(Crc32(bytes + 4, 5, Crc32(bytes, 4)), 0xCBF43926u);
 }
 
 }  // namespace marssim::comm

@@ -31,5 +31,18 @@ TEST(ParseNumberList, NamesTheFirstBadField) {
   }
 }
 
+TEST(TextFields, ParsesSeedsOfDecimalDigitsOnly) {
+  EXPECT_EQ(ParseSeed("0", "--seed"), 0u);
+  EXPECT_EQ(ParseSeed("9223372036854775807", "--seed"), 9223372036854775807ull);
+  for (const char* bad : {"", "-1", "+1", " 1", "1 ", "1.5", "0x10", "9223372036854775808", "abc"}) {
+    try {
+      ParseSeed(bad, "--seeds");
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("--seeds '" + std::string(bad) + "': expected an integer"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace marssim::core

@@ -8,17 +8,10 @@
 namespace marssim::core {
 namespace {
 
+using marssim::testing::InputErrorOf;
+
 using marssim::testing::TempDir;
 using marssim::testing::WriteFile;
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 }  // namespace
 
@@ -45,7 +38,7 @@ TEST(YamlReader, UnknownKeyNamesFileLineColumnAndKey) {
   r.Real("x", 0, 2);
   const YamlReader sub = r.Map("sub");
   sub.Real("k", 0, 2);
-  const std::string e = ErrorOf([&] { sub.Finish(); });
+  const std::string e = InputErrorOf([&] { sub.Finish(); });
   EXPECT_NE(e.find("a.yaml:4:3"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown key 'sub.kk'"), std::string::npos) << e;
 }
@@ -54,26 +47,26 @@ TEST(YamlReader, OutOfRangeAndWrongTypeAreErrors) {
   TempDir dir;
   WriteFile(dir / "a.yaml", "x: -5\ny: abc\nz: [1, 2]\n");
   const YamlReader r = YamlReader::LoadFile(dir / "a.yaml");
-  std::string e = ErrorOf([&] { r.Real("x", 0, 30); });
+  std::string e = InputErrorOf([&] { r.Real("x", 0, 30); });
   EXPECT_NE(e.find("a.yaml:1:4: key 'x': expected a number in [0, 30], got '-5'"), std::string::npos) << e;
-  e = ErrorOf([&] { r.Real("y", 0, 30); });
+  e = InputErrorOf([&] { r.Real("y", 0, 30); });
   EXPECT_NE(e.find("got 'abc'"), std::string::npos) << e;
-  e = ErrorOf([&] { r.Reals("z", 3, 0, 30); });
+  e = InputErrorOf([&] { r.Reals("z", 3, 0, 30); });
   EXPECT_NE(e.find("expected a list of 3 numbers"), std::string::npos) << e;
-  e = ErrorOf([&] { r.Text("absent"); });
+  e = InputErrorOf([&] { r.Text("absent"); });
   EXPECT_NE(e.find("key 'absent': is required"), std::string::npos) << e;
 }
 
 TEST(YamlReader, SyntaxErrorAndDuplicateKeyAreErrors) {
   TempDir dir;
   WriteFile(dir / "bad.yaml", "x: [1, 2\ny: 3\n");
-  std::string e = ErrorOf([&] { YamlReader::LoadFile(dir / "bad.yaml"); });
+  std::string e = InputErrorOf([&] { YamlReader::LoadFile(dir / "bad.yaml"); });
   EXPECT_NE(e.find("bad.yaml:"), std::string::npos) << e;
   EXPECT_NE(e.find("YAML syntax error"), std::string::npos) << e;
   WriteFile(dir / "dup.yaml", "x: 1\nx: 2\n");
-  e = ErrorOf([&] { YamlReader::LoadFile(dir / "dup.yaml"); });
+  e = InputErrorOf([&] { YamlReader::LoadFile(dir / "dup.yaml"); });
   EXPECT_NE(e.find("appears twice"), std::string::npos) << e;
-  e = ErrorOf([&] { YamlReader::LoadFile(dir / "none.yaml"); });
+  e = InputErrorOf([&] { YamlReader::LoadFile(dir / "none.yaml"); });
   EXPECT_NE(e.find("cannot open"), std::string::npos) << e;
 }
 
@@ -81,7 +74,7 @@ TEST(YamlReader, ChoiceListsTheOptions) {
   TempDir dir;
   WriteFile(dir / "a.yaml", "kind: boat\n");
   const YamlReader r = YamlReader::LoadFile(dir / "a.yaml");
-  const std::string e = ErrorOf([&] { r.Choice("kind", "ugv", {"ugv", "uav"}); });
+  const std::string e = InputErrorOf([&] { r.Choice("kind", "ugv", {"ugv", "uav"}); });
   EXPECT_NE(e.find("expected one of ugv, uav, got 'boat'"), std::string::npos) << e;
 }
 
@@ -96,9 +89,9 @@ TEST(YamlReader, RealListTakesAnyLengthAndChecksEachValue) {
   EXPECT_EQ(r.RealList("t", 0, 10), (std::vector<double>{0.5, 2, 7}));
   EXPECT_TRUE(r.RealList("none", 0, 10).empty());
   EXPECT_TRUE(r.RealList("absent", 0, 10).empty());
-  EXPECT_NE(ErrorOf([&] { r.RealList("bad", 0, 10); }).find("key 'bad': expected a number in [0, 10], got '20'"),
+  EXPECT_NE(InputErrorOf([&] { r.RealList("bad", 0, 10); }).find("key 'bad': expected a number in [0, 10], got '20'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { r.RealList("scalar", 0, 10); }).find("expected a list of numbers"), std::string::npos);
+  EXPECT_NE(InputErrorOf([&] { r.RealList("scalar", 0, 10); }).find("expected a list of numbers"), std::string::npos);
 }
 
 }  // namespace marssim::core

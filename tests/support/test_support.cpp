@@ -12,7 +12,27 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "marssim/core/error.hpp"
+
 namespace marssim::testing {
+
+std::string InputErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const core::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string ShortScene(double duration_s) {
+  std::ostringstream d;
+  d << duration_s;
+  return "name: t\nduration_s: " + d.str() +
+         "\nterrain:\n  generate: {size_m: [20, 20], resolution_m: 0.5}\nvehicles:\n  - name: ugv\n    kind: ugv\n"
+         "    trajectory: [{t_s: 0, east_north_m: [8, 10]}, {t_s: " + d.str() + ", east_north_m: [9, 10]}]\n"
+         "    lasers: [{name: l, mount: turret}]\n    imu: {model: adis16488, rate_hz: 100}\n";
+}
 
 void ExpectOneLineError(const CommandResult& r, const std::string& needle) {
   EXPECT_FALSE(r.signalled) << r.err;

@@ -1,4 +1,5 @@
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,13 @@ std::string SharedDtmDir();
 std::string SourceDir();
 std::string ReadFile(const std::string& path);
 void WriteFile(const std::string& path, const std::string& text);
+/// The message of the core::InputError that `f` throws, or "" when it throws none.
+std::string InputErrorOf(const std::function<void()>& f);
+
+/// A scene of `duration_s`: one scripted UGV on 20 m of generated terrain with
+/// a turret laser and an IMU, for tests that run many short runs.
+std::string ShortScene(double duration_s = 0.5);
+
 /// Number of '\n'-terminated lines in text.
 int LineCount(const std::string& text);
 

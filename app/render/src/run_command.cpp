@@ -16,7 +16,7 @@ namespace marssim::app {
 // Defined with the off-screen renderer: a scene's `frames` key draws PNGs into OUT/frames/ as it runs.
 void RunCommand(const RunCommandOptions& o) {
   PrepareRunFolder(o.out, o.force);  // before any work, so a bad --out costs nothing
-  SceneConfig config = LoadScene(o.scene);
+  SceneConfig config = LoadScene(o.scene, o.overrides);
   if (o.seed) config.seed = *o.seed;
   const ProgressLine progress(o.progress);
   const auto start = std::chrono::steady_clock::now();

@@ -2,7 +2,9 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "marssim/core/yaml_override.hpp"
 #include "marssim/terrain/height_grid.hpp"
 
 namespace marssim::app {
@@ -59,6 +61,7 @@ void BenchMapping(const BenchMappingOptions& options);
 
 struct RunCommandOptions {
   std::string scene;
+  std::vector<core::YamlOverride> overrides;  // --set KEY=VALUE
   std::string out;
   std::optional<std::uint64_t> seed;
   bool progress = true;
@@ -67,7 +70,29 @@ struct RunCommandOptions {
 void RunCommand(const RunCommandOptions& options);
 /// `marssim check SCENE`: loads and validates the scene (every key, as `run` does
 /// first) and prints what a run would simulate; builds and runs nothing.
-void CheckCommand(const std::string& scene);
+void CheckCommand(const std::string& scene, const std::vector<core::YamlOverride>& overrides);
+
+struct SweepOptions {
+  std::string scene;
+  std::string out;
+  std::optional<std::string> seeds;            // "A-B" or "S1,S2,..."; default: the scene's seed
+  std::vector<core::YamlOverride> set;         // --set, every run
+  std::vector<std::string> vary;               // --vary KEY=V1,V2,...: one variant per combination
+  int jobs = 1;                                // runs at a time
+  bool slurm = false;                          // a Slurm job array instead of the local pool
+  std::vector<std::string> sbatch_options;     // what follows --slurm on the command line
+  std::string version;                         // written to sweep.json
+};
+/// `marssim sweep`: every (variant, seed) run of a scene into OUT/<run>/, then
+/// OUT/aggregate.csv and .json (docs/sweeps.md). Runs already complete are skipped.
+void SweepCommand(const SweepOptions& options);
+/// `marssim aggregate DIR`: the aggregate of a sweep folder, from its folders alone.
+void AggregateCommand(const std::string& dir);
+
+/// `marssim report DIR --out FILE.html`: a run's or a sweep's self-contained report.
+void ReportCommand(const std::string& dir, const std::string& out);
+/// `marssim export mcap RUN_DIR --out FILE`: the run as an MCAP file for Foxglove.
+void ExportMcapCommand(const std::string& run_dir, const std::string& out);
 
 struct ImuStaticOptions {
   std::string model = "adis16488";

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "marssim/core/yaml_override.hpp"
 #include "marssim/estimation/occupancy_mapper.hpp"
 #include "marssim/render/frame_spec.hpp"
 #include "marssim/sensors/laser_mount.hpp"
@@ -116,6 +117,8 @@ struct EvaluationConfig {
 
 struct SceneConfig {
   std::string file;                 // path of the scene file
+  std::vector<core::YamlOverride> overrides;  // `--set KEY=VALUE`, applied in order over the file
+  std::string hash;                 // SceneHash of the file and the overrides
   std::string name;
   std::string planet = "mars";
   std::uint64_t seed = 1;
@@ -132,9 +135,16 @@ struct SceneConfig {
 
 /// Loads and validates a scene file; any problem is an InputError naming the
 /// file, line, column and key. Relative paths are resolved against the scene's folder.
-SceneConfig LoadScene(const std::string& path);
+/// `overrides` change the file's values first and are checked as strictly.
+SceneConfig LoadScene(const std::string& path, const std::vector<core::YamlOverride>& overrides = {});
 /// The same, for scene text already in memory; relative paths resolve against
 /// `path`'s folder, and messages name `path`.
-SceneConfig ParseScene(const std::string& yaml_text, const std::string& path);
+SceneConfig ParseScene(const std::string& yaml_text, const std::string& path,
+                       const std::vector<core::YamlOverride>& overrides = {});
+
+/// What identifies a scene's input for a sweep's resume: 16 hex digits of the
+/// 64-bit FNV-1a hash of the scene text followed by each override's "\nKEY=VALUE".
+/// Files the scene names (DEM, meshes) are not part of it.
+std::string SceneHash(const std::string& yaml_text, const std::vector<core::YamlOverride>& overrides);
 
 }  // namespace marssim::app

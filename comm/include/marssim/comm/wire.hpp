@@ -40,6 +40,8 @@ std::vector<std::uint8_t> Encode(const Message& message, std::uint16_t source = 
 Frame Decode(const std::uint8_t* data, std::size_t size);
 inline Frame Decode(const std::vector<std::uint8_t>& bytes) { return Decode(bytes.data(), bytes.size()); }
 
-std::uint32_t Crc32(const std::uint8_t* data, std::size_t size);
+/// CRC-32 (ISO-HDLC, as zlib and MCAP use it). `previous`: the CRC of the bytes
+/// before `data`, so that a long stream can be checked piece by piece.
+std::uint32_t Crc32(const std::uint8_t* data, std::size_t size, std::uint32_t previous = 0);
 
 }  // namespace marssim::comm

@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -11,5 +12,10 @@ std::vector<std::string> SplitFields(const std::string& text, char separator = '
 /// options give them. The first field that is not a number (or an empty text or
 /// field) is an InputError: "<option>: '<field>' is not a number (expected <expected>)".
 std::vector<double> ParseNumberList(const std::string& text, const std::string& option, const std::string& expected);
+
+/// A seed as a command line writes it: decimal digits only, in [0, 2^63 − 1]
+/// (the scene files' range). Otherwise an InputError "<option> '<text>': expected
+/// an integer in [0, 9223372036854775807]".
+std::uint64_t ParseSeed(const std::string& text, const std::string& option);
 
 }  // namespace marssim::core

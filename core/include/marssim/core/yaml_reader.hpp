@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "marssim/core/interval.hpp"
+#include "marssim/core/yaml_override.hpp"
 
 namespace marssim::core {
 
@@ -17,10 +18,15 @@ namespace marssim::core {
 ///   scenes/x.yaml:12:5: key 'vehicles[0].lasers[0].period_s': expected a number in [1, 40], got '0.5'
 class YamlReader {
  public:
-  /// Parses a file; a syntax error names the file, line and column.
-  static YamlReader LoadFile(const std::string& path);
+  /// A YAML file's text; an InputError when it is a folder or cannot be read.
+  static std::string FileText(const std::string& path);
+  /// Parses a file; a syntax error names the file, line and column. `overrides`
+  /// (`--set`) are applied in order first (ApplyOverride); a message about a
+  /// value an override gave names the file and "command-line override".
+  static YamlReader LoadFile(const std::string& path, const std::vector<YamlOverride>& overrides = {});
   /// Parses YAML text; messages name `file_name`.
-  static YamlReader Parse(const std::string& text, const std::string& file_name);
+  static YamlReader Parse(const std::string& text, const std::string& file_name,
+                          const std::vector<YamlOverride>& overrides = {});
 
   const std::string& file() const { return *file_; }
   bool Has(const std::string& key) const;

@@ -25,7 +25,8 @@ using Json = nlohmann::ordered_json;
 
 const char* kStyle = R"(body{font-family:DejaVu Sans,Arial,sans-serif;margin:24px;color:#222;max-width:1100px}
 h1{font-size:22px}h2{font-size:17px;margin-top:28px;border-bottom:1px solid #ccc}
-table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #ccc;padding:3px 7px;text-align:right}
+table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #ccc;padding:3px 7px;text-align:right;white-space:nowrap}
+.wide{overflow-x:auto}
 th{background:#f0f0f0}td.text,th.text{text-align:left}.title{font-size:14px;font-weight:bold}
 .tick{font-size:11px}.label{font-size:12px}.note{color:#555;font-size:13px})";
 
@@ -189,7 +190,7 @@ std::string SweepReport(const fs::path& dir) {
     for (const auto& x : plan.variants[v]) o += (o.empty() ? "" : ", ") + x.Text();
     body += "<tr><td>" + std::to_string(v) + "</td><td class=\"text\">" + Escaped(o.empty() ? "the scene as it is" : o) + "</td></tr>";
   }
-  body += "</table>\n<h2>Runs</h2>\n<table id=\"runs\"><tr><th class=\"text\">run</th><th>variant</th><th>seed</th>";
+  body += "</table>\n<h2>Runs</h2>\n<div class=\"wide\"><table id=\"runs\"><tr><th class=\"text\">run</th><th>variant</th><th>seed</th>";
   for (const std::string& k : keys) body += "<th>" + Escaped(k) + "</th>";
   body += "</tr>\n";
   for (const Json& run : aggregate["runs"]) {
@@ -197,15 +198,14 @@ std::string SweepReport(const fs::path& dir) {
     for (const std::string& k : keys) body += run["figures"].contains(k) ? Cell(run["figures"][k]) : "<td></td>";
     body += "</tr>\n";
   }
-  body += "</table>\n<h2>Distributions</h2>\n<p class=\"note\">Each dot is one run; x is its variant.</p>\n";
+  body += "</table></div>\n<h2>Distributions</h2>\n<p class=\"note\">Each dot is one run, at its seed, coloured by its variant.</p>\n";
   for (std::size_t k = 0; k < keys.size(); ++k) {
-    SvgPlot p("plot-dist-" + std::to_string(k), keys[k], "variant", keys[k]);
+    SvgPlot p("plot-dist-" + std::to_string(k), keys[k], "seed", keys[k]);
     for (std::size_t v = 0; v < plan.variants.size(); ++v) {
       PlotSeries s{"variant " + std::to_string(v), {}, {}, Colour("", v), true};
-      std::size_t n = 0;
       for (const Json& run : aggregate["runs"]) {
         if (run["variant"] != v || !run["figures"].contains(keys[k])) continue;
-        s.x.push_back(static_cast<double>(v) + 0.04 * (static_cast<double>(n++ % 9) - 4));  // spread the dots of one variant
+        s.x.push_back(run["seed"].get<double>());
         s.y.push_back(run["figures"][keys[k]].get<double>());
       }
       if (!s.x.empty()) p.Add(s);

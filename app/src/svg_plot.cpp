@@ -8,9 +8,10 @@
 namespace marssim::app {
 namespace {
 
+/// A tick or bar value: enough digits to tell ticks a 1-2-5 step apart on large numbers.
 std::string Num(double v) {
   char s[32];
-  std::snprintf(s, sizeof s, "%.6g", v);
+  std::snprintf(s, sizeof s, "%.10g", v);
   return s;
 }
 std::string Px(double v) {
@@ -131,7 +132,7 @@ std::string SvgPlot::Svg(int width, int height) const {
     if (ps.points) {
       s += "<g fill=\"" + ps.colour + "\">";
       for (std::size_t i = 0; i < ps.x.size(); ++i) {
-        if (std::isfinite(ps.y[i])) s += "<circle class=\"data\" cx=\"" + Px(X(ps.x[i])) + "\" cy=\"" + Px(Y(ps.y[i])) + "\" r=\"1.6\"/>";
+        if (std::isfinite(ps.y[i])) s += "<circle class=\"data\" cx=\"" + Px(X(ps.x[i])) + "\" cy=\"" + Px(Y(ps.y[i])) + "\" r=\"2.5\"/>";
       }
       s += "</g>\n";
     } else {

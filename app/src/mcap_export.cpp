@@ -316,7 +316,8 @@ Json ReadSummary(const fs::path& run) {
 
 }  // namespace
 
-McapExport ExportMcap(const std::string& run_dir, const std::string& out) {
+McapExport ExportMcap(const std::string& run_dir, const std::string& out,
+                      const std::function<void(std::uint16_t, std::uint64_t, const std::string&)>& written) {
   const fs::path run(run_dir);
   const Json summary = ReadSummary(run);
   std::vector<core::YamlOverride> overrides;
@@ -366,6 +367,7 @@ McapExport ExportMcap(const std::string& run_dir, const std::string& out) {
     next.pop();
     Source& s = *sources[i];
     mcap.Write(s.channel, Nanoseconds(s.t_s), s.data);
+    if (written) written(s.channel, Nanoseconds(s.t_s), s.data);
     ++result.messages;
     ++result.messages_by_topic[ch.topics[s.channel]];
     if (s.next(s)) next.push({s.t_s, i});

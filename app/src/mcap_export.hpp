@@ -3,6 +3,8 @@
 // without plugins (JSON messages, JSON-schema channels named after Foxglove's
 // schemas). Read from the run folder alone (and the scene's laser order).
 #include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 
@@ -23,6 +25,9 @@ struct McapExport {
 /// Positions are in frame "map_local": map coordinates less the run's
 /// octomap_origin_m (float32 clouds keep millimetres). Log times are truth
 /// times in ns. InputError when the folder is not a complete run.
-McapExport ExportMcap(const std::string& run_dir, const std::string& out);
+/// `written` (optional) is handed every message as it goes into the file: its
+/// channel id, log time [ns] and bytes (a test reads them back against it).
+McapExport ExportMcap(const std::string& run_dir, const std::string& out,
+                      const std::function<void(std::uint16_t, std::uint64_t, const std::string&)>& written = {});
 
 }  // namespace marssim::app

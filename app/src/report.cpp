@@ -127,13 +127,17 @@ std::string RunReport(const fs::path& dir, const Json& summary) {
   std::string sensors = "<table><tr><th class=\"text\">vehicle</th><th class=\"text\">kind</th><th>scans</th><th>points</th>"
                         "<th>surface distance rms [m]</th><th>p95 [m]</th><th>distance travelled [m]</th><th>cross-track rms [m]</th></tr>";
   std::size_t index = 0;
+  bool has_imu = false;
   for (const Json& v : summary["vehicles"]) {
     const std::string name = v["name"], kind = v.value("kind", "");
     const std::string colour = Colour(kind, index++);
     const Track track = ReadTum(dir / "trajectories" / (name + "_truth.tum"), origin);
     top.Add({name, track.x, track.y, colour, false});
     height.Add({name, track.t, track.z, colour, false});
-    if (fs::exists(dir / "sensors" / name / "imu.csv")) imu.Add(ImuForce(dir / "sensors" / name / "imu.csv", name, colour));
+    if (fs::exists(dir / "sensors" / name / "imu.csv")) {
+      imu.Add(ImuForce(dir / "sensors" / name / "imu.csv", name, colour));
+      has_imu = true;
+    }
     coverage.emplace_back(name, v.value("map_occupied_voxels", 0.0));
     points.emplace_back(name, v.value("points", 0.0));
     const Json sd = v.value("surface_distance", Json::object());
@@ -155,7 +159,7 @@ std::string RunReport(const fs::path& dir, const Json& summary) {
           Number(summary.value("real_time_factor", 0.0)) + " (simulated time over the wall time of the stepped phases).</p>\n" +
           BarChart("plot-phases", "Wall time by phase", phases, "s");
   body += "<h2>Sensors</h2>\n" + sensors;
-  if (!imu.Svg().empty() && fs::exists(dir / "sensors")) body += imu.Svg();
+  if (has_imu) body += imu.Svg();
   std::string faults;
   for (const Json& f : summary.value("faults", Json::array())) faults += "<li>" + Escaped(f.dump()) + "</li>";
   for (const Json& f : summary.value("saturation", Json::array())) faults += "<li>saturation: " + Escaped(f.dump()) + "</li>";

@@ -140,15 +140,12 @@ void SweepCommand(const SweepOptions& o) {
             << (plan.variants.size() == 1 ? "" : "s") << " x " << plan.seeds.size() << " seed"
             << (plan.seeds.size() == 1 ? "" : "s") << "), " << plan.runs.size() - pending.size() << " already complete"
             << std::endl;
-  if (pending.empty()) {
-    ReportAggregate(dir, WriteAggregate(dir, plan));
-  } else if (o.slurm) {
+  if (!pending.empty() && o.slurm) {
     RunOnSlurm(plan, dir, pending, o.sbatch_options);
-    ReportAggregate(dir, WriteAggregate(dir, plan));
-  } else {
+  } else if (!pending.empty()) {
     RunLocally(plan, dir, pending, o.jobs);
-    ReportAggregate(dir, WriteAggregate(dir, plan));
   }
+  ReportAggregate(dir, WriteAggregate(dir, plan));
 }
 
 void AggregateCommand(const std::string& dir) {

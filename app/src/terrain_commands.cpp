@@ -1,5 +1,6 @@
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <iostream>
 
 #include "marssim/app/commands.hpp"
@@ -31,13 +32,18 @@ void TerrainInfo(const std::string& path) {
       return;
     }
   }
-  const terrain::HeightGrid grid = terrain::LoadDem(path);
-  const terrain::GridGeoref& g = grid.georef();
-  const terrain::ElevationStats s = grid.Stats();
-  j["usable"] = true;
-  j["post_spacing_m"] = {g.spacing_x_m, g.spacing_y_m};
-  // Upper-left corner of the upper-left pixel (GDAL's geotransform origin).
-  j["origin"] = {g.west_m - 0.5 * g.spacing_x_m, grid.north_edge_m() + 0.5 * g.spacing_y_m};
+  const terrain::ElevationStats s = terrain::DemStatistics(path);  // checks the header as a run would, but for its size
+  const double* gt = header.geotransform;
+  try {
+    terrain::CheckDem(path);  // a run holds the posts: the memory limit
+    j["usable"] = true;
+  } catch (const core::InputError& e) {
+    j["usable"] = false;
+    j["problem"] = e.what();
+  }
+  j["post_spacing_m"] = {gt[1], std::abs(gt[5])};
+  // Upper-left corner of the upper-left pixel (GDAL's geotransform origin for a north-up DEM).
+  j["origin"] = {gt[0], gt[5] < 0.0 ? gt[3] : gt[3] + header.height * gt[5]};
   j["elevation_min_m"] = s.min_m;
   j["elevation_max_m"] = s.max_m;
   j["elevation_mean_m"] = s.mean_m;

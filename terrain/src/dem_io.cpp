@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "marssim/core/error.hpp"
+#include "marssim/core/parallel.hpp"
 #include "marssim/terrain/procedural.hpp"
 
 namespace marssim::terrain {
@@ -109,11 +110,18 @@ struct DemWindow {
   int x0 = 0, y0 = 0, width = 0, height = 0;
 };
 
+/// Whether every sample of the band is a float32 exactly: then strips are read
+/// as float32, half the bytes of float64 to convert and to walk.
+bool SamplesFitFloat(GDALRasterBand& band) {
+  const GDALDataType type = band.GetRasterDataType();
+  return type == GDT_Float32 || type == GDT_Byte || type == GDT_Int16 || type == GDT_UInt16;
+}
+
 /// Calls row(r, samples) for every row r of the window in order (r from 0),
-/// reading strips of whole blocks (about 32 MB) as float64: memory stays
-/// bounded whatever the DEM's size. `progress` (optional) hears
+/// reading strips of whole blocks (about 32 MB) as Sample (float or double):
+/// memory stays bounded whatever the DEM's size. `progress` (optional) hears
 /// from + span · (rows read / rows) after each strip.
-template <typename RowFn>
+template <typename Sample, typename RowFn>
 void ForEachStrip(const std::string& path, GDALRasterBand& band, const DemWindow& win, RowFn row,
                   const std::function<void(double)>& progress, double from, double span) {
   const int w = win.width, h = win.height;
@@ -121,12 +129,13 @@ void ForEachStrip(const std::string& path, GDALRasterBand& band, const DemWindow
   band.GetBlockSize(&block_x, &block_y);
   const int rows_per_32mb = std::max(1, (1 << 22) / w);
   const int strip = std::max(1, block_y) * std::max(1, rows_per_32mb / std::max(1, block_y));
-  std::vector<double> buffer(static_cast<std::size_t>(w) * std::min(strip, h));
+  std::vector<Sample> buffer(static_cast<std::size_t>(w) * std::min(strip, h));
+  const GDALDataType type = sizeof(Sample) == 4 ? GDT_Float32 : GDT_Float64;
   for (int r0 = 0; r0 < h; r0 += strip) {
     const int n = std::min(strip, h - r0);
     CPLErrorReset();
     const int first = win.y0 + r0;
-    if (band.RasterIO(GF_Read, win.x0, first, w, n, buffer.data(), w, n, GDT_Float64, 0, 0) != CE_None) {
+    if (band.RasterIO(GF_Read, win.x0, first, w, n, buffer.data(), w, n, type, 0, 0) != CE_None) {
       throw InputError(path + ": cannot read rows " + std::to_string(first) + " to " + std::to_string(first + n - 1) +
                        " (block row " + std::to_string(first / std::max(1, block_y)) + " of " + std::to_string(block_x) +
                        " x " + std::to_string(block_y) + " blocks): " + LastGdalError());
@@ -209,6 +218,62 @@ void ValidateHeader(const std::string& path, GDALDataset& ds, const DemHeader& h
 
 DemHeader ReadDemHeader(const std::string& path) { return HeaderOf(*OpenDem(path)); }
 
+ElevationStats DemStatistics(const std::string& path, int band_index) {
+  DemHeader header;
+  {
+    const DatasetPtr ds = OpenDem(path);
+    header = HeaderOf(*ds);
+    ValidateHeader(path, *ds, header, band_index, DemLimits{}, /*posts_to_read=*/0);
+  }
+  struct Partial {
+    double min = std::numeric_limits<double>::infinity(), max = -std::numeric_limits<double>::infinity(), sum = 0.0;
+    std::size_t valid = 0, holes = 0;
+  };
+  constexpr int kChunkRows = 512;
+  const int chunks = (header.height + kChunkRows - 1) / kChunkRows;
+  std::vector<Partial> parts(static_cast<std::size_t>(chunks));
+  const int workers = std::max(1, std::min(core::WorkerCount(), chunks));
+  core::ParallelFor(static_cast<std::size_t>(workers), [&](std::size_t worker) {
+    const DatasetPtr ds = OpenDem(path);  // a GDAL handle is not shared between threads
+    GDALRasterBand& band = *ds->GetRasterBand(band_index);
+    const PostRules rules(band);
+    for (int c = static_cast<int>(worker); c < chunks; c += workers) {
+      const DemWindow win{0, c * kChunkRows, header.width, std::min(kChunkRows, header.height - c * kChunkRows)};
+      Partial& p = parts[static_cast<std::size_t>(c)];
+      auto add_row = [&](int, const auto* posts) {
+        for (int i = 0; i < header.width; ++i) {
+          const double v = rules.Elevation(posts[i]);
+          if (v != v) {
+            ++p.holes;
+            continue;
+          }
+          p.min = std::min(p.min, v);
+          p.max = std::max(p.max, v);
+          p.sum += v;
+          ++p.valid;
+        }
+      };
+      if (SamplesFitFloat(band)) {
+        ForEachStrip<float>(path, band, win, add_row, nullptr, 0.0, 0.0);
+      } else {
+        ForEachStrip<double>(path, band, win, add_row, nullptr, 0.0, 0.0);
+      }
+    }
+  });
+  Partial all;
+  for (const Partial& p : parts) {  // in row order
+    all.min = std::min(all.min, p.min);
+    all.max = std::max(all.max, p.max);
+    all.sum += p.sum;
+    all.valid += p.valid;
+    all.holes += p.holes;
+  }
+  if (all.valid == 0) {
+    throw InputError(path + ": DEM has no valid post (all " + std::to_string(all.holes) + " posts are no-data)");
+  }
+  return {all.min, all.max, all.sum / static_cast<double>(all.valid), all.valid, all.holes};
+}
+
 DemHeader CheckDem(const std::string& path, int band, const DemLimits& limits) {
   const DatasetPtr ds = OpenDem(path);
   const DemHeader header = HeaderOf(*ds);
@@ -271,15 +336,13 @@ HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& lim
   // 8- and 16-bit integers, unscaled: the HiRISE DTMs); otherwise the file is
   // read twice, once for the datum and once for the heights relative to it, so
   // that float32 keeps the source's precision.
-  const GDALDataType type = band->GetRasterDataType();
-  const bool exact_in_float = (type == GDT_Float32 || type == GDT_Byte || type == GDT_Int16 || type == GDT_UInt16) &&
-                              rules.scale == 1.0 && rules.offset == 0.0;
+  const bool exact_in_float = SamplesFitFloat(*band) && rules.scale == 1.0 && rules.offset == 0.0;
   const auto width = static_cast<std::size_t>(w);
   auto grid_row = [&](int file_row) { return static_cast<std::size_t>(north_up ? h - 1 - file_row : file_row); };
   HeightBuffer heights(width * h);  // every post is written below
   double sum = 0.0;
   std::size_t valid = 0;
-  ForEachStrip(path, *band, win, [&](int r, const double* posts) {
+  auto absolute_row = [&](int r, const auto* posts) {
     float* row = heights.data() + grid_row(r) * width;
     for (std::size_t i = 0; i < width; ++i) {
       const double v = rules.Elevation(posts[i]);
@@ -289,7 +352,13 @@ HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& lim
       }
       row[i] = static_cast<float>(v);
     }
-  }, progress, 0.0, exact_in_float ? 1.0 : 0.5);
+  };
+  const double first_span = exact_in_float ? 1.0 : 0.5;
+  if (SamplesFitFloat(*band)) {
+    ForEachStrip<float>(path, *band, win, absolute_row, progress, 0.0, first_span);
+  } else {
+    ForEachStrip<double>(path, *band, win, absolute_row, progress, 0.0, first_span);
+  }
   if (valid == 0) {
     throw InputError(path + ": DEM has no valid post (all " + std::to_string(heights.size()) +
                      " posts are no-data)");
@@ -298,7 +367,7 @@ HeightGrid LoadDem(const std::string& path, int band_index, const DemLimits& lim
   if (exact_in_float) {
     for (float& v : heights) v = static_cast<float>(static_cast<double>(v) - datum);
   } else {
-    ForEachStrip(path, *band, win, [&](int r, const double* posts) {
+    ForEachStrip<double>(path, *band, win, [&](int r, const double* posts) {
       float* row = heights.data() + grid_row(r) * width;
       for (std::size_t i = 0; i < width; ++i) row[i] = static_cast<float>(rules.Elevation(posts[i]) - datum);
     }, progress, 0.5, 0.5);

@@ -73,8 +73,22 @@ TempDir* McapExportTest::dir_ = nullptr;
 
 TEST_F(McapExportTest, EveryRowOfTheRunIsOneMessageAndReadsBack) {
   const std::string run = *dir_ / "run", out = *dir_ / "run.mcap";
-  const McapExport e = ExportMcap(run, out);
+  std::vector<marssim::testing::McapMessage> sent;
+  const McapExport e = ExportMcap(run, out, [&](std::uint16_t channel, std::uint64_t t, const std::string& data) {
+    marssim::testing::McapMessage m;
+    m.channel = channel;
+    m.log_time = t;
+    m.data = data;
+    sent.push_back(m);
+  });
   const auto f = ReadMcap(out);
+  // Every message back, in order, byte for byte.
+  ASSERT_EQ(f.messages.size(), sent.size());
+  for (std::size_t i = 0; i < sent.size(); ++i) {
+    ASSERT_EQ(f.messages[i].channel, sent[i].channel) << i;
+    ASSERT_EQ(f.messages[i].log_time, sent[i].log_time) << i;
+    ASSERT_TRUE(f.messages[i].data == sent[i].data) << "message " << i << " differs";
+  }
   const std::size_t poses = DataLines(run + "/trajectories/ugv_truth.tum");
   const std::size_t imu = DataLines(run + "/sensors/ugv/imu.csv") - 1, baro = DataLines(run + "/sensors/ugv/baro.csv") - 1;
   const std::size_t front = DataLines(run + "/sensors/ugv/laser_front.csv") - 1;

@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 
 #include "marssim/core/error.hpp"
+#include "marssim/terrain/procedural.hpp"
 #include "test_support.hpp"
 
 namespace marssim::terrain {
@@ -90,6 +93,47 @@ TEST(LoadDem, ImpossibleElevationsAreNoDataAndLeaveTheDatumAlone) {
   EXPECT_EQ(s.nodata_count, 3u);  // the two outliers and the plane's own hole
   EXPECT_LT(s.max_m, -2597.0);
   EXPECT_GT(s.min_m, -2602.0);
+}
+
+// The streaming statistics see the posts LoadDem sees, and give the same
+// figures with one worker thread as with several (chunk sums in row order).
+TEST(DemStatistics, AgreesWithTheLoadedGridWithAnyThreadCount) {
+  TempDir dir;
+  terrain::TerrainGeneration c;
+  c.size_x_m = 200;
+  c.size_y_m = 600;  // 1201 rows: three chunks of rows
+  c.resolution_m = 0.5;
+  HeightGrid a = terrain::GenerateTerrain(c);
+  a.at(3, 1000) = std::numeric_limits<float>::quiet_NaN();
+  a.at(4, 20) = 1e30f;
+  WriteDem(a, dir / "g.tif");
+  const ElevationStats loaded = LoadDem(dir / "g.tif").Stats();
+  std::vector<ElevationStats> streamed;
+  for (const char* threads : {"1", "2", "3"}) {
+    setenv("MARSSIM_THREADS", threads, 1);
+    streamed.push_back(DemStatistics(dir / "g.tif"));
+  }
+  unsetenv("MARSSIM_THREADS");
+  EXPECT_EQ(streamed[0].nodata_count, 2u);
+  EXPECT_EQ(streamed[0].nodata_count, loaded.nodata_count);
+  EXPECT_EQ(streamed[0].valid_count, loaded.valid_count);
+  EXPECT_NEAR(streamed[0].min_m, loaded.min_m, 1e-3);
+  EXPECT_NEAR(streamed[0].max_m, loaded.max_m, 1e-3);
+  EXPECT_NEAR(streamed[0].mean_m, loaded.mean_m, 1e-6);
+  for (const ElevationStats& s : streamed) {
+    EXPECT_EQ(s.min_m, streamed[0].min_m);
+    EXPECT_EQ(s.max_m, streamed[0].max_m);
+    EXPECT_EQ(s.mean_m, streamed[0].mean_m);  // bit for bit
+  }
+  const ElevationStats cube = DemStatistics(SharedDtmDir() + "/Ares4_Marth_Crater_3557E_126N_ngate_03_lowres.cub");
+  EXPECT_NEAR(cube.min_m, -1884.1655, 1e-3);
+  EXPECT_EQ(cube.nodata_count, 76u);
+  try {
+    DemStatistics(SharedDtmDir() + "/DTM_Zumba_1m_forPDS_lowres.cub");
+    ADD_FAILURE() << "an all-no-data cube gave statistics";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no valid post"), std::string::npos) << e.what();
+  }
 }
 
 TEST(LoadDem, AllNoDataCubesAreRefused) {

@@ -48,6 +48,17 @@ struct DemHeader {
   bool crs_geographic = false;                    // latitude/longitude in degrees: LoadDem refuses it
 };
 DemHeader ReadDemHeader(const std::string& path);
+
+/// The elevation statistics of band `band` (what `marssim terrain info`
+/// reports), read strip by strip without holding the posts, so a DEM of any
+/// size needs only a few strips of memory. Posts become elevations or holes
+/// exactly as LoadDem makes them, but min, max and mean are of the source's
+/// elevations, not of float heights about a datum. Chunks of rows go to the
+/// worker threads, each with a GDAL handle of its own; their sums are added in
+/// row order, so no figure depends on the thread count. The header is checked
+/// as LoadDem checks it, but for the size limit (nothing is held); a DEM with
+/// no valid post is an InputError.
+ElevationStats DemStatistics(const std::string& path, int band = 1);
 /// The header, after every check LoadDem makes before it reads a post (band,
 /// size, memory, geotransform, CRS); an InputError names the problem.
 DemHeader CheckDem(const std::string& path, int band = 1, const DemLimits& limits = DemLimits{});

@@ -81,8 +81,13 @@ void BenchRaycast(const BenchRaycastOptions& o) {
   const double terrain_s = Since(t);
   const core::MapFrame frame = FrameForGrid(grid);
   t = Clock::now();
-  const terrain::RayScene scene(grid, frame, {});
-  const double embree_build_s = Since(t);
+  terrain::RayScene scene(grid, frame, {});
+  const double embree_build_s = Since(t);  // what a run builds before its first step
+  // The rays below reach every corner of the DEM, where a run's reach only a few
+  // tiles: build them all first (timed apart), so the cast rate excludes building.
+  t = Clock::now();
+  scene.BuildAllTiles();
+  const double embree_all_tiles_s = Since(t);
   t = Clock::now();
   if (const std::size_t holes = grid.Stats().nodata_count; holes > 0) {
     // Bullet's heightfield, the baseline, has no holes.
@@ -127,7 +132,9 @@ void BenchRaycast(const BenchRaycastOptions& o) {
   const double bullet_s = Since(t);
   // Rays within 2° of grazing the surface where they hit can clip a crest in
   // one engine and not in the other, or hit it metres apart: counted apart.
-  double max_diff = 0.0, max_diff_grazing = 0.0;
+  // Where both hit, each engine is also held against the exact hit on the
+  // grid's triangles (double precision), to tell whose rounding a difference is.
+  double max_diff = 0.0, max_diff_grazing = 0.0, embree_error = 0.0, bullet_error = 0.0;
   std::size_t both_hit = 0, mismatched = 0, grazing = 0, mismatched_grazing = 0;
   for (std::size_t k = 0; k < rays.size(); ++k) {
     const bool he = std::isfinite(rays.t_hit[k]), hb = std::isfinite(bullet_t[k]);
@@ -135,11 +142,19 @@ void BenchRaycast(const BenchRaycastOptions& o) {
     const bool grazes = GrazingDeg(grid, frame, rays, k, he ? rays.t_hit[k] : bullet_t[k]) < 2.0;
     if (he != hb) {
       ++(grazes ? mismatched_grazing : mismatched);
-    } else {
-      ++both_hit;
-      grazing += grazes;
-      double& worst = grazes ? max_diff_grazing : max_diff;
-      worst = std::max(worst, std::abs(rays.t_hit[k] - bullet_t[k]));
+      continue;
+    }
+    ++both_hit;
+    grazing += grazes;
+    double& worst = grazes ? max_diff_grazing : max_diff;
+    worst = std::max(worst, std::abs(rays.t_hit[k] - bullet_t[k]));
+    if (grazes) continue;
+    const Eigen::Vector3d o_M = frame.ToMap(Eigen::Vector3d(rays.ox[k], rays.oy[k], rays.oz[k]));
+    const Eigen::Vector3d d_M =
+        core::MapFrame::R_NM().transpose() * Eigen::Vector3d(rays.dx[k], rays.dy[k], rays.dz[k]);
+    if (const auto exact = grid.RefineRayHit(o_M, d_M, rays.t_hit[k])) {
+      embree_error = std::max(embree_error, std::abs(rays.t_hit[k] - *exact));
+      bullet_error = std::max(bullet_error, std::abs(bullet_t[k] - *exact));
     }
   }
 
@@ -177,12 +192,16 @@ void BenchRaycast(const BenchRaycastOptions& o) {
   j["grazing_hit_mismatches"] = mismatched_grazing;
   j["terrain_s"] = terrain_s;
   j["embree_build_s"] = embree_build_s;
+  j["embree_tiles"] = scene.TerrainTileCount();
+  j["embree_all_tiles_s"] = embree_all_tiles_s;
   j["bullet_build_s"] = bullet_build_s;
   j["embree_mrays_per_s"] = static_cast<double>(rays.size()) / embree_s * 1e-6;
   j["bullet_mrays_per_s"] = static_cast<double>(rays.size()) / bullet_s * 1e-6;
   j["ratio"] = bullet_s / embree_s;
   j["max_abs_diff_m"] = max_diff;
   j["max_abs_diff_grazing_m"] = max_diff_grazing;
+  j["embree_max_error_m"] = embree_error;
+  j["bullet_max_error_m"] = bullet_error;
   j["laser_sim_threads"] = core::WorkerCount();
   j["laser_sim_mrays_per_s"] = sim_rays / sim_s * 1e-6;
   struct rusage usage {};

@@ -6,6 +6,7 @@
 #include "marssim/core/error.hpp"
 #include "marssim/core/rotation.hpp"
 #include "marssim/terrain/dem_io.hpp"
+#include "marssim/terrain/ray_scene.hpp"
 
 namespace marssim::app {
 
@@ -79,6 +80,8 @@ void AddTimingJson(const World& w, const PhaseTimer& timer, double wall_s, nlohm
   for (const auto& [phase, s] : w.startup_phases_s) phases[phase] = s;
   for (const auto& [phase, s] : timer.seconds()) phases[phase] = s;
   (*summary)["wall_time_by_phase_s"] = phases;
+  // Tiles are built when a beam first reaches them: how much of the DEM the lasers touched.
+  (*summary)["terrain_tiles_built"] = {{"built", w.scene->TerrainTilesBuilt()}, {"of", w.scene->TerrainTileCount()}};
 }
 
 void WriteSummary(const std::filesystem::path& out, const nlohmann::ordered_json& summary) {

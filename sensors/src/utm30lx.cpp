@@ -64,17 +64,18 @@ void Utm30lx::Simulate(const terrain::RayScene& scene, const core::PoseTrack& X_
   scan->status.assign(n, comm::BeamStatus::kNoReturn);
   const double q = config_.range_resolution_m;
   for (std::size_t k = 0; k < n; ++k) {
+    // One draw per beam, whether it returns or not: a beam that now returns
+    // where it did not (a changed scene, a finer ray test) leaves every other
+    // beam's noise as it was.
+    const double z = config_.noise ? std::clamp(rng.Normal(), -3.0, 3.0) : 0.0;
     const double r = rays.t_hit[k];
     if (!std::isfinite(r)) continue;
     if (r < config_.min_range_m) {
       scan->status[k] = comm::BeamStatus::kTooNear;
       continue;
     }
-    double measured = r;
-    if (config_.noise) {
-      const double sigma = r <= config_.near_far_boundary_m ? config_.sigma_near_m : config_.sigma_far_m;
-      measured += sigma * std::clamp(rng.Normal(), -3.0, 3.0);
-    }
+    const double sigma = r <= config_.near_far_boundary_m ? config_.sigma_near_m : config_.sigma_far_m;
+    const double measured = r + sigma * z;
     scan->range_m[k] = static_cast<float>(std::round(measured / q) * q);
     scan->status[k] = comm::BeamStatus::kOk;
   }

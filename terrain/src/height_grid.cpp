@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "marssim/core/parallel.hpp"
+
 namespace marssim::terrain {
 
 HeightGrid::HeightGrid(int width, int height, GridGeoref georef, double datum_m)
@@ -50,6 +52,47 @@ std::optional<HeightGrid::Surface> HeightGrid::SurfaceAt(double e, double n) con
   }
   if (std::isnan(h)) return std::nullopt;
   return Surface{datum_m_ + h, gx / georef_.spacing_x_m, gy / georef_.spacing_y_m};
+}
+
+std::optional<double> HeightGrid::RefineRayHit(const Eigen::Vector3d& o_M, const Eigen::Vector3d& d_M,
+                                               double t) const {
+  for (int step = 0; step < 8; ++step) {  // one or two steps, unless the root lies triangles away
+    const Eigen::Vector3d p = o_M + t * d_M;
+    const auto s = SurfaceAt(p.x(), p.y());
+    if (!s) return std::nullopt;
+    const double above = p.z() - s->elevation_m;
+    if (std::abs(above) < 1e-9) return t;
+    const double rate = d_M.z() - s->slope_east * d_M.x() - s->slope_north * d_M.y();  // d(above)/dt
+    if (rate == 0.0) return std::nullopt;
+    t -= above / rate;
+  }
+  return std::nullopt;
+}
+
+std::vector<HeightGrid::Tile> HeightGrid::Tiles(int cells) const {
+  const int across = (width_ - 2) / cells + 1, down = (height_ - 2) / cells + 1;
+  std::vector<Tile> tiles(static_cast<std::size_t>(across) * static_cast<std::size_t>(down));
+  core::ParallelFor(tiles.size(), [&](std::size_t k) {
+    Tile& t = tiles[k];
+    t.i0 = static_cast<int>(k % across) * cells;
+    t.j0 = static_cast<int>(k / across) * cells;
+    t.posts_x = std::min(cells, width_ - 1 - t.i0) + 1;
+    t.posts_y = std::min(cells, height_ - 1 - t.j0) + 1;
+    t.min_h = std::numeric_limits<float>::infinity();
+    t.max_h = -t.min_h;
+    for (int j = t.j0; j < t.j0 + t.posts_y; ++j) {
+      for (int i = t.i0; i < t.i0 + t.posts_x; ++i) {
+        const float z = at(i, j);
+        if (z != z) {
+          ++t.nodata;
+          continue;
+        }
+        t.min_h = std::min(t.min_h, z);
+        t.max_h = std::max(t.max_h, z);
+      }
+    }
+  });
+  return tiles;
 }
 
 ElevationStats HeightGrid::Stats() const {

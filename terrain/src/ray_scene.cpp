@@ -1,29 +1,13 @@
 #include "marssim/terrain/ray_scene.hpp"
 
-#include <embree3/rtcore.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <string>
 
 #include "marssim/core/error.hpp"
-#include "marssim/core/parallel.hpp"
+#include "terrain_tiles.hpp"
 
 namespace marssim::terrain {
-namespace {
-
-constexpr int kTileCells = 256;  // grid primitive size: 257 x 257 vertices
-
-void ThrowIfDeviceError(RTCDevice device, const char* what) {
-  const RTCError err = rtcGetDeviceError(device);
-  if (err != RTC_ERROR_NONE) {
-    throw core::InputError(std::string("Embree failed to ") + what + " (error " +
-                           std::to_string(static_cast<int>(err)) + ")");
-  }
-}
-
-}  // namespace
 
 void RayBatch::Resize(std::size_t n) {
   for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz, &t_max, &t_hit, &nx, &ny, &nz}) v->resize(n);
@@ -37,89 +21,19 @@ RayScene::RayScene(const HeightGrid& grid, const core::MapFrame& frame,
   if (!device_) throw core::InputError("Embree device could not be created");
   scene_ = rtcNewScene(device_);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
-  AddTerrain(grid);
+  terrain_ = std::make_unique<TerrainTiles>(device_, grid, frame_);
+  terrain_->AttachTo(scene_, kTerrainSurface);
   for (std::size_t k = 0; k < meshes_M.size(); ++k) {
     AddMesh(meshes_M[k], kFirstMeshSurface + static_cast<std::uint32_t>(k));
   }
   rtcCommitScene(scene_);
-  ThrowIfDeviceError(device_, "build the ray scene");
+  ThrowIfEmbreeError(device_, "build the ray scene");
 }
 
 RayScene::~RayScene() {
+  terrain_.reset();  // its tiles' scenes belong to the device
   if (scene_) rtcReleaseScene(scene_);
   if (device_) rtcReleaseDevice(device_);
-}
-
-void RayScene::AddTerrain(const HeightGrid& grid) {
-  const int w = grid.width(), h = grid.height();
-  const std::size_t n = static_cast<std::size_t>(w) * h;
-  // +1 vertex: Embree reads vertices with 16-byte loads.
-  RTCBuffer vertices = rtcNewBuffer(device_, (n + 1) * 3 * sizeof(float));
-  ThrowIfDeviceError(device_, "allocate the terrain vertex buffer");
-  auto* v = static_cast<float*>(rtcGetBufferData(vertices));
-  const Eigen::Vector3d& o = frame_.origin_M();
-  // Rows in parallel: each vertex depends on its post alone, and first touching
-  // the buffer's pages (gigabytes on a HiRISE-size DTM) is half the cost.
-  core::ParallelFor(static_cast<std::size_t>(h), [&](std::size_t row) {
-    const int j = static_cast<int>(row);
-    const double north = grid.north_m(j) - o.y();
-    for (int i = 0; i < w; ++i) {
-      float* p = v + 3 * (static_cast<std::size_t>(j) * w + i);
-      const float height = grid.valid(i, j) ? grid.at(i, j) : 0.0f;  // holes are never referenced
-      p[0] = static_cast<float>(north);  // N: north, east, down
-      p[1] = static_cast<float>(grid.east_m(i) - o.x());
-      p[2] = static_cast<float>(-(grid.datum_m() + height - o.z()));
-    }
-  });
-  std::vector<RTCGrid> tiles;
-  std::vector<unsigned> holed_triangles;  // index triples
-  auto id = [w](int i, int j) { return static_cast<unsigned>(j * w + i); };
-  for (int j0 = 0; j0 < h - 1; j0 += kTileCells) {
-    for (int i0 = 0; i0 < w - 1; i0 += kTileCells) {
-      const int i1 = std::min(i0 + kTileCells, w - 1), j1 = std::min(j0 + kTileCells, h - 1);
-      bool has_hole = false;
-      for (int j = j0; j <= j1 && !has_hole; ++j)
-        for (int i = i0; i <= i1 && !has_hole; ++i) has_hole = !grid.valid(i, j);
-      if (!has_hole) {
-        tiles.push_back({id(i0, j0), static_cast<unsigned>(w), static_cast<unsigned short>(i1 - i0 + 1),
-                         static_cast<unsigned short>(j1 - j0 + 1)});
-        continue;
-      }
-      for (int j = j0; j < j1; ++j) {
-        for (int i = i0; i < i1; ++i) {
-          if (!(grid.valid(i, j) && grid.valid(i + 1, j) && grid.valid(i, j + 1) && grid.valid(i + 1, j + 1)))
-            continue;
-          // Same split as the grid: diagonal (i+1, j)–(i, j+1).
-          holed_triangles.insert(holed_triangles.end(), {id(i, j), id(i + 1, j), id(i, j + 1)});
-          holed_triangles.insert(holed_triangles.end(), {id(i + 1, j + 1), id(i, j + 1), id(i + 1, j)});
-        }
-      }
-    }
-  }
-  if (!tiles.empty()) {
-    RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_GRID);
-    rtcSetGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices, 0,
-                         3 * sizeof(float), n);
-    auto* g = static_cast<RTCGrid*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_GRID, 0,
-                                                            RTC_FORMAT_GRID, sizeof(RTCGrid), tiles.size()));
-    std::copy(tiles.begin(), tiles.end(), g);
-    rtcCommitGeometry(geom);
-    rtcAttachGeometryByID(scene_, geom, kTerrainSurface);
-    rtcReleaseGeometry(geom);
-  }
-  if (!holed_triangles.empty()) {
-    RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices, 0,
-                         3 * sizeof(float), n);
-    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), holed_triangles.size() / 3));
-    std::copy(holed_triangles.begin(), holed_triangles.end(), idx);
-    rtcCommitGeometry(geom);
-    rtcAttachGeometryByID(scene_, geom, kTerrainSurface + 1);
-    rtcReleaseGeometry(geom);
-  }
-  rtcReleaseBuffer(vertices);
-  ThrowIfDeviceError(device_, "build the terrain geometry");
 }
 
 void RayScene::AddMesh(const TriangleMesh& mesh_M, std::uint32_t surface) {
@@ -138,8 +52,14 @@ void RayScene::AddMesh(const TriangleMesh& mesh_M, std::uint32_t surface) {
   rtcCommitGeometry(geom);
   rtcAttachGeometryByID(scene_, geom, surface);
   rtcReleaseGeometry(geom);
-  ThrowIfDeviceError(device_, "build a mesh geometry");
+  ThrowIfEmbreeError(device_, "build a mesh geometry");
 }
+
+void RayScene::BuildAllTiles() { terrain_->BuildAll(); }
+
+std::size_t RayScene::TerrainTilesBuilt() const { return terrain_->built(); }
+
+std::size_t RayScene::TerrainTileCount() const { return terrain_->count(); }
 
 void RayScene::Cast(RayBatch& rays) const {
   RTCIntersectContext context;
@@ -186,6 +106,7 @@ void RayScene::Cast(RayBatch& rays) const {
       rays.nz[r] = gz * inv;
     }
   }
+  terrain_->ThrowIfBuildFailed();
 }
 
 }  // namespace marssim::terrain

@@ -96,7 +96,25 @@ class HeightGrid {
     double elevation_m, slope_east, slope_north;
   };
   std::optional<Surface> SurfaceAt(double east_m, double north_m) const;
+  /// The parameter t near `t_guess` at which the ray o_M + t·d_M (map frame)
+  /// meets the grid's triangles, in double precision: Newton's method on
+  /// the ray's height above the surface, exact in one step within a triangle.
+  /// The reference the ray engines are held against; nullopt if the ray leaves
+  /// the grid or runs parallel to a triangle.
+  std::optional<double> RefineRayHit(const Eigen::Vector3d& o_M, const Eigen::Vector3d& d_M, double t_guess) const;
   ElevationStats Stats() const;
+
+  /// A square window of cells, the unit the ray scene and the physics terrain
+  /// are built in: posts i0 … i0 + posts_x − 1, j0 … j0 + posts_y − 1 (neighbours
+  /// share their edge posts), with the range of its valid heights.
+  struct Tile {
+    int i0, j0, posts_x, posts_y;
+    float min_h, max_h;      // relative to the datum; +inf, −inf when no post is valid
+    std::size_t nodata = 0;  // no-data posts in the window
+  };
+  /// The grid in tiles of `cells` × `cells` cells (fewer at the north and east
+  /// edges), row by row from the south-west; one pass over the posts, on all cores.
+  std::vector<Tile> Tiles(int cells) const;
 
  private:
   std::size_t Index(int i, int j) const {

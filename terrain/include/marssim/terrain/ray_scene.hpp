@@ -1,5 +1,7 @@
 #pragma once
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "marssim/core/frames.hpp"
@@ -10,6 +12,8 @@ struct RTCDeviceTy;
 struct RTCSceneTy;
 
 namespace marssim::terrain {
+
+class TerrainTiles;
 
 /// Rays in structure-of-arrays layout, in the navigation frame N (metres),
 /// directions unit length. Cast() fills the outputs.
@@ -24,12 +28,14 @@ struct RayBatch {
   std::vector<float> nx, ny, nz;     // out: unit geometric normal of the hit, in N
 };
 
-/// The immutable Embree scene every laser beam is cast against. The DEM is
-/// grid geometry (RTC_GEOMETRY_TYPE_GRID) in tiles over one shared vertex
-/// buffer — fast to build, 12 bytes a post; tiles that contain no-data posts are
-/// triangles over their valid cells only, so a beam through a hole gets no
-/// return. Meshes are triangle geometry. All vertices are float32 in N, i.e.
-/// relative to the scene origin, which keeps them precise at Mars map coordinates.
+/// The Embree scene every laser beam is cast against. The DEM is tiles of
+/// 256 × 256 cells, each an Embree scene of its own in its own local frame and
+/// built the first time a ray reaches it (see terrain/src/terrain_tiles.hpp):
+/// a tile is grid geometry (RTC_GEOMETRY_TYPE_GRID), or triangles over its valid
+/// cells when it has no-data posts, so a beam through a hole gets no return.
+/// Meshes are triangle geometry in N. Building tiles on demand changes no hit,
+/// so the scene is logically immutable, and Cast stays thread-safe.
+/// The grid must outlive the scene.
 class RayScene {
  public:
   static constexpr std::uint32_t kNoHit = 0xFFFFFFFFu;
@@ -46,17 +52,21 @@ class RayScene {
 
   /// Casts every ray of the batch (16-wide coherent packets). Thread-safe.
   void Cast(RayBatch& rays) const;
+  /// Builds every terrain tile now, on all cores, rather than on first use.
+  void BuildAllTiles();
+  std::size_t TerrainTilesBuilt() const;
+  std::size_t TerrainTileCount() const;
 
   static bool IsTerrain(std::uint32_t surface) { return surface < kFirstMeshSurface; }
   const core::MapFrame& frame() const { return frame_; }
 
  private:
-  void AddTerrain(const HeightGrid& grid);
   void AddMesh(const TriangleMesh& mesh_M, std::uint32_t id);
 
   core::MapFrame frame_;
   RTCDeviceTy* device_ = nullptr;
   RTCSceneTy* scene_ = nullptr;
+  std::unique_ptr<TerrainTiles> terrain_;
 };
 
 }  // namespace marssim::terrain

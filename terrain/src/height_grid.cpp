@@ -78,19 +78,23 @@ std::vector<HeightGrid::Tile> HeightGrid::Tiles(int cells) const {
     t.j0 = static_cast<int>(k / across) * cells;
     t.posts_x = std::min(cells, width_ - 1 - t.i0) + 1;
     t.posts_y = std::min(cells, height_ - 1 - t.j0) + 1;
-    t.min_h = std::numeric_limits<float>::infinity();
-    t.max_h = -t.min_h;
+    // Locals, not t's fields: neighbouring tiles share cache lines across threads.
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    std::size_t nodata = 0;
     for (int j = t.j0; j < t.j0 + t.posts_y; ++j) {
       for (int i = t.i0; i < t.i0 + t.posts_x; ++i) {
         const float z = at(i, j);
         if (z != z) {
-          ++t.nodata;
+          ++nodata;
           continue;
         }
-        t.min_h = std::min(t.min_h, z);
-        t.max_h = std::max(t.max_h, z);
+        lo = std::min(lo, z);
+        hi = std::max(hi, z);
       }
     }
+    t.min_h = lo;
+    t.max_h = hi;
+    t.nodata = nodata;
   });
   return tiles;
 }

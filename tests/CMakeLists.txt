@@ -42,7 +42,7 @@ set_tests_properties(support_warning_guard_fails_on_warning PROPERTIES WILL_FAIL
 add_test(NAME support_warning_guard_passes_expected
          COMMAND support_warning_guard_test --gtest_filter=WarningGuard.ExpectedWarningPasses)
 
-foreach(t time rotation frames random yaml_reader yaml_override parallel pose_track atmosphere text_fields error)
+foreach(t time rotation frames random yaml_reader yaml_override parallel pose_track atmosphere text_fields error atomic_file)
   marssim_test(core_${t}_test SOURCES core/${t}_test.cpp LIBS marssim::core)
 endforeach()
 marssim_test(comm_laser_scan_test SOURCES comm/laser_scan_test.cpp LIBS marssim::comm)

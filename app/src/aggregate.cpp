@@ -1,10 +1,10 @@
 #include "aggregate.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <optional>
-#include <stdexcept>
+
+#include "marssim/core/atomic_file.hpp"
 
 namespace marssim::app {
 namespace {
@@ -66,15 +66,6 @@ struct RunRow {
   std::map<std::string, Json> figures;
 };
 
-void WriteFile(const fs::path& path, const std::string& text) {
-  const fs::path partial = path.string() + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw std::runtime_error(partial.string() + ": cannot write");
-  }
-  fs::rename(partial, path);  // readers never see half a file
-}
 
 }  // namespace
 
@@ -84,7 +75,7 @@ std::vector<std::pair<std::string, Json>> FlattenScalars(const Json& document) {
   return out;
 }
 
-AggregateCounts WriteAggregate(const fs::path& dir, const SweepPlan& plan) {
+Aggregate ComputeAggregate(const fs::path& dir, const SweepPlan& plan) {
   std::vector<std::string> keys;  // in order of first appearance
   std::map<std::string, bool> known;
   std::vector<RunRow> rows;
@@ -154,9 +145,14 @@ AggregateCounts WriteAggregate(const fs::path& dir, const SweepPlan& plan) {
     }
     j["variants"].push_back(variant);
   }
-  WriteFile(dir / "aggregate.csv", csv);
-  WriteFile(dir / "aggregate.json", j.dump(2) + "\n");
-  return counts;
+  return Aggregate{std::move(j), std::move(csv), counts};
+}
+
+AggregateCounts WriteAggregate(const fs::path& dir, const SweepPlan& plan) {
+  const Aggregate a = ComputeAggregate(dir, plan);
+  core::WriteFileAtomically(dir / "aggregate.csv", a.csv);
+  core::WriteFileAtomically(dir / "aggregate.json", a.json.dump(2) + "\n");
+  return a.counts;
 }
 
 }  // namespace marssim::app

@@ -23,9 +23,17 @@ struct AggregateCounts {
   std::size_t incomplete = 0;
 };
 
-/// Reads the summary.json of each of the plan's runs under `dir` (a run that
-/// has none, or one of another scene hash or seed, is listed as incomplete)
-/// and writes aggregate.csv and aggregate.json there (docs/sweeps.md).
+/// A sweep's table, as aggregate.json and aggregate.csv hold it (docs/sweeps.md).
+struct Aggregate {
+  nlohmann::ordered_json json;
+  std::string csv;
+  AggregateCounts counts;
+};
+
+/// Reads the summary.json of each of the plan's runs under `dir`; a run that
+/// has none, or one of another scene hash or seed, is listed as incomplete.
+Aggregate ComputeAggregate(const std::filesystem::path& dir, const SweepPlan& plan);
+/// ComputeAggregate, written to `dir`/aggregate.csv and aggregate.json.
 AggregateCounts WriteAggregate(const std::filesystem::path& dir, const SweepPlan& plan);
 
 }  // namespace marssim::app

@@ -177,9 +177,7 @@ bool Headline(const std::string& key) {
 
 std::string SweepReport(const fs::path& dir) {
   const SweepPlan plan = ReadSweepPlan(dir);
-  WriteAggregate(dir, plan);  // the figures as the folders hold them now
-  std::ifstream in(dir / "aggregate.json");
-  const Json aggregate = Json::parse(in);
+  const Json aggregate = ComputeAggregate(dir, plan).json;  // the figures as the folders hold them now
   std::vector<std::string> keys;
   for (const Json& run : aggregate["runs"]) {
     for (const auto& [key, value] : run["figures"].items()) {

@@ -1,8 +1,8 @@
 #include "summary.hpp"
 
 #include <algorithm>
-#include <fstream>
 
+#include "marssim/core/atomic_file.hpp"
 #include "marssim/core/error.hpp"
 #include "marssim/core/rotation.hpp"
 #include "marssim/terrain/dem_io.hpp"
@@ -85,13 +85,7 @@ void AddTimingJson(const World& w, const PhaseTimer& timer, double wall_s, nlohm
 }
 
 void WriteSummary(const std::filesystem::path& out, const nlohmann::ordered_json& summary) {
-  const std::filesystem::path tmp = out / "summary.json.partial";
-  {
-    std::ofstream f(tmp.string());
-    f << summary.dump(2) << "\n";
-    if (!f.flush()) throw core::InputError(tmp.string() + ": cannot write");
-  }
-  std::filesystem::rename(tmp, out / "summary.json");
+  core::WriteFileAtomically(out / "summary.json", summary.dump(2) + "\n");
 }
 
 }  // namespace marssim::app

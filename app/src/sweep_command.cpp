@@ -7,6 +7,7 @@
 
 #include "aggregate.hpp"
 #include "marssim/app/commands.hpp"
+#include "marssim/core/atomic_file.hpp"
 #include "marssim/core/error.hpp"
 #include "marssim/core/parallel.hpp"
 #include "process_pool.hpp"
@@ -34,9 +35,7 @@ void PrepareSweepFolder(const fs::path& dir, const SweepPlan& plan, const std::s
   }
   fs::create_directories(dir / "logs", ec);
   if (ec) throw core::InputError("--out " + dir.string() + ": cannot create the folder (" + ec.message() + ")");
-  std::ofstream out(dir / "sweep.json");
-  out << PlanJson(plan, version).dump(2) << "\n";
-  if (!out.flush()) throw core::InputError("--out " + dir.string() + ": cannot write sweep.json");
+  core::WriteFileAtomically(dir / "sweep.json", PlanJson(plan, version).dump(2) + "\n");
 }
 
 /// The last non-empty line of a run's log: what it said when it failed.

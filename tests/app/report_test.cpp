@@ -52,7 +52,12 @@ TEST_F(ReportTest, ARunReportDrawsEveryPlotWithData) {
 }
 
 TEST_F(ReportTest, ASweepReportHasOneRowPerRunAndItsDistributions) {
+  // The report reads the folders and leaves the sweep's files alone.
+  const std::string aggregate_before = ReadFile(*dir_ / "sweep/aggregate.json");
+  fs::remove(*dir_ / "sweep/aggregate.csv");
   WriteReport(*dir_ / "sweep", *dir_ / "sweep.html");
+  EXPECT_FALSE(fs::exists(*dir_ / "sweep/aggregate.csv"));
+  EXPECT_EQ(ReadFile(*dir_ / "sweep/aggregate.json"), aggregate_before);
   const std::string html = ReadFile(*dir_ / "sweep.html");
   std::size_t rows = 0;
   for (std::size_t at = html.find("<tr class=\"run\">"); at != std::string::npos; at = html.find("<tr class=\"run\">", at + 1)) ++rows;

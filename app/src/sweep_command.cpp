@@ -88,6 +88,7 @@ void RunOnSlurm(const SweepPlan& plan, const fs::path& dir, const std::vector<co
             << " and the aggregate as job " << jobs.aggregate_job << " (scripts in " << (dir / "slurm").string()
             << "); following them with squeue (Ctrl-C stops following, not the jobs)" << std::endl;
   WaitForSlurm(jobs, pending.size(), 2.0);
+  // The queue only says the jobs are gone (a short job may leave between two polls); the folder says how they ended.
   std::size_t failed = 0;
   for (const SweepRun* run : pending) {
     if (CompleteSummary(dir, *run)) continue;
@@ -95,6 +96,8 @@ void RunOnSlurm(const SweepPlan& plan, const fs::path& dir, const std::vector<co
     const fs::path log = dir / "logs" / (run->name + ".log");
     std::cerr << "sweep: " << run->name << " did not complete: " << LastLine(log) << "; log " << log.string() << std::endl;
   }
+  std::cerr << "sweep: Slurm jobs " << jobs.array_job << " and " << jobs.aggregate_job << " have left the queue; "
+            << pending.size() - failed << " of " << pending.size() << " runs complete" << std::endl;
   if (!fs::exists(dir / "aggregate.json")) {
     throw std::runtime_error("the aggregate job " + jobs.aggregate_job + " wrote no aggregate (log in " +
                              (dir / "logs").string() + ")");

@@ -163,7 +163,7 @@ TEST(SlurmSweep, AJobArrayOnALocalClusterGivesTheOutputsOfTheLocalPool) {
     const auto r = with({"--slurm", "--time=10"}, dir / "slurm");
     ASSERT_EQ(r.exit_code, 0) << r.err << slurm.logs();
     EXPECT_NE(r.err.find("submitted 4 runs as Slurm job array"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("4 of 4 finished"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("have left the queue; 4 of 4 runs complete"), std::string::npos) << r.err;
     EXPECT_TRUE(fs::exists(dir / "slurm/slurm/array.sh"));
   }
   std::size_t compared = 0;

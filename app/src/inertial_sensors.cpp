@@ -24,55 +24,54 @@ void Note(Saturation& s, bool held, Time t) {
 
 }  // namespace
 
-VehicleKinematics::VehicleKinematics(const core::Planet& planet, double latitude)
-    : w_IN_N_(planet.rotation_rate_radps * Eigen::Vector3d(std::cos(latitude), 0, -std::sin(latitude))),
-      g_N_(0, 0, planet.surface_gravity_mps2) {}
+VehicleKinematics::VehicleKinematics(const core::LocalGravity& gravity, const Eigen::Vector3d& p_BU_B)
+    : gravity_(gravity), p_BU_B_(p_BU_B) {}
 
 void VehicleKinematics::Update(const vehicles::Trajectory& truth, bool complete) {
   const auto& w = truth.waypoints();
   complete_ = complete;
   // Sample k differences poses k−1 and k+1: it is final once pose k+1 exists.
   const std::size_t ready = complete ? w.size() : w.size() - 1;
+  // The case origin U rides on the body: p_OU = p_OB + R_NB·p_BU_B. Differencing
+  // U's own positions gives its acceleration with the lever arm's ω̇×r and ω×(ω×r)
+  // consistent with the truth's steps.
+  auto p_U = [&](std::size_t i) { return Eigen::Vector3d(w[i].X_NB * p_BU_B_); };
   for (std::size_t k = samples_.size(); k < ready; ++k) {
     const std::size_t a = k == 0 ? 0 : k - 1, b = std::min(k + 1, w.size() - 1);
-    Sample s{w[k].t, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    Sample s{w[k].t, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
     const Eigen::Matrix3d& R = w[k].X_NB.linear();
-    Eigen::Vector3d a_N = Eigen::Vector3d::Zero(), w_NB_B = Eigen::Vector3d::Zero();
+    Eigen::Vector3d a_N = Eigen::Vector3d::Zero(), v_N = Eigen::Vector3d::Zero(), w_NB_B = Eigen::Vector3d::Zero();
     if (b > a) {
       const double span = core::ToSeconds(w[b].t - w[a].t);
       w_NB_B = R.transpose() * w[a].X_NB.linear() * BodyRate(w[a].X_NB.linear(), w[b].X_NB.linear(), span);
+      v_N = (p_U(b) - p_U(a)) / span;
       if (a < k && k < b) {
         const double h1 = core::ToSeconds(w[k].t - w[a].t), h2 = core::ToSeconds(w[b].t - w[k].t);
-        const Eigen::Vector3d v1 = (w[k].X_NB.translation() - w[a].X_NB.translation()) / h1;
-        const Eigen::Vector3d v2 = (w[b].X_NB.translation() - w[k].X_NB.translation()) / h2;
-        a_N = (v2 - v1) / (0.5 * (h1 + h2));
+        a_N = ((p_U(b) - p_U(k)) / h2 - (p_U(k) - p_U(a)) / h1) / (0.5 * (h1 + h2));
       }
     }
-    s.w_IB_B = R.transpose() * w_IN_N_ + w_NB_B;
-    s.f_B = R.transpose() * (a_N - g_N_);
-    if (!samples_.empty()) {
-      Sample& p = samples_.back();
-      p.dw_IB_B = (s.w_IB_B - p.w_IB_B) / core::ToSeconds(s.t - p.t);
-    }
+    const Eigen::Vector3d& w_IN_N = gravity_.w_IN_N();
+    s.w_IB_B = R.transpose() * w_IN_N + w_NB_B;
+    s.f_U_B = R.transpose() * (a_N + 2.0 * w_IN_N.cross(v_N) - gravity_.g_N(p_U(k)));
     samples_.push_back(s);
   }
 }
 
 bool VehicleKinematics::IsFinal(Time t) const {
-  // Between samples a and b, At reads a's angular acceleration, known once b is.
-  return complete_ || (!samples_.empty() && (t <= samples_.front().t || t < samples_.back().t));
+  // Between samples a and b, At reads both.
+  return complete_ || (!samples_.empty() && t <= samples_.back().t);
 }
 
 sensors::ImuKinematics VehicleKinematics::At(Time t) const {
   sensors::ImuKinematics q;
   if (t <= samples_.front().t || samples_.size() == 1) {
     q.w_IB_B = samples_.front().w_IB_B;
-    q.f_B = samples_.front().f_B;
+    q.f_U_B = samples_.front().f_U_B;
     return q;
   }
   if (t >= samples_.back().t) {
     q.w_IB_B = samples_.back().w_IB_B;
-    q.f_B = samples_.back().f_B;
+    q.f_U_B = samples_.back().f_U_B;
     return q;
   }
   const auto next = std::upper_bound(samples_.begin(), samples_.end(), t,
@@ -81,13 +80,12 @@ sensors::ImuKinematics VehicleKinematics::At(Time t) const {
   const Sample& a = *(next - 1);
   const double s = static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t);
   q.w_IB_B = (1 - s) * a.w_IB_B + s * b.w_IB_B;
-  q.dw_IB_B = a.dw_IB_B;
-  q.f_B = (1 - s) * a.f_B + s * b.f_B;
+  q.f_U_B = (1 - s) * a.f_U_B + s * b.f_U_B;
   return q;
 }
 
 InertialSensors::InertialSensors(const World& w, std::size_t v)
-    : w_(w), end_(core::FromSeconds(w.config.duration_s)), kinematics_(*w.planet, w.latitude_rad),
+    : w_(w), end_(core::FromSeconds(w.config.duration_s)), kinematics_(GravityOf(w), w.vehicles[v].imu ? Eigen::Vector3d(w.vehicles[v].imu->X_BU.translation()) : Eigen::Vector3d::Zero()),
       gyro_{w.vehicles[v].name, "gyro"}, accel_{w.vehicles[v].name, "accelerometer"},
       held_{w.vehicles[v].name, "barometer"} {
   const VehicleModel& m = w.vehicles[v];

@@ -7,17 +7,21 @@
 
 #include "marssim/app/world.hpp"
 #include "marssim/comm/message_sink.hpp"
+#include "marssim/core/gravity.hpp"
 
 namespace marssim::app {
 
-/// What the inertial sensors of a vehicle feel, from its truth samples:
-/// angular rate and acceleration by central differences (linear in between),
-/// plus the planet's rotation at the scene's latitude and its gravity,
-/// ω_IB_B = R_NBᵀ·ω_IN_N + ω_NB_B, f_B = R_NBᵀ·(a_N − g_N). A sample needs the
-/// truth one step past it, so At(t) is final one truth step behind the truth.
+/// What the IMU case of a vehicle feels, from its truth samples: the body's
+/// angular rate and the case origin's velocity and acceleration by central
+/// differences (linear in between), with the planet's rotation and gravity
+/// (core::LocalGravity) in the planet-fixed frame N (Groves 2013, eq. 5.43 and
+/// 5.52, local tangent plane): ω_IB_B = R_NBᵀ·ω_IN_N + ω_NB_B and
+/// f_U_B = R_NBᵀ·(a_U + 2·ω_IN_N × v_U − g_N(p_U)), U at p_BU_B on the body.
+/// A sample needs the truth one step past it, so At(t) is final one truth step
+/// behind the truth.
 class VehicleKinematics {
  public:
-  VehicleKinematics(const core::Planet& planet, double latitude_rad);
+  VehicleKinematics(const core::LocalGravity& gravity, const Eigen::Vector3d& p_BU_B);
   /// Takes in the truth's new samples; `complete`: it will not grow again.
   void Update(const vehicles::Trajectory& truth, bool complete);
   /// Whether At(t) no longer changes as the truth grows.
@@ -27,9 +31,10 @@ class VehicleKinematics {
  private:
   struct Sample {
     core::Time t;
-    Eigen::Vector3d w_IB_B, dw_IB_B, f_B;
+    Eigen::Vector3d w_IB_B, f_U_B;
   };
-  Eigen::Vector3d w_IN_N_, g_N_;
+  core::LocalGravity gravity_;
+  Eigen::Vector3d p_BU_B_;
   std::vector<Sample> samples_;
   bool complete_ = false;
 };

@@ -10,7 +10,9 @@
 #include "marssim/app/commands.hpp"
 #include "marssim/app/outputs.hpp"
 #include "marssim/core/atmosphere.hpp"
+#include "marssim/core/gravity.hpp"
 #include "marssim/core/error.hpp"
+#include "marssim/core/gravity.hpp"
 #include "marssim/core/rotation.hpp"
 #include "marssim/sensors/allan_deviation.hpp"
 #include "marssim/sensors/barometer.hpp"
@@ -59,10 +61,10 @@ void ImuStatic(const ImuStaticOptions& o) {
   c.errors = o.errors;
   sensors::Imu imu(c, core::RandomStream::Derive(o.seed, "static", o.model));
   // Level, motionless, axes north-east-down: the planet's rotation and −g.
-  const double lat = core::DegToRad(o.lat_deg);
+  const core::LocalGravity gravity(planet, core::DegToRad(o.lat_deg), 0.0);
   sensors::ImuKinematics k;
-  k.w_IB_B = planet.rotation_rate_radps * Eigen::Vector3d(std::cos(lat), 0.0, -std::sin(lat));
-  k.f_B = Eigen::Vector3d(0.0, 0.0, -planet.surface_gravity_mps2);
+  k.w_IB_B = gravity.w_IN_N();
+  k.f_U_B = -gravity.g_N(Eigen::Vector3d::Zero());
   const OutputFile f = CreateOutputFile(o.out);
   std::fprintf(f.get(), "t_s,gx,gy,gz,ax,ay,az\n");
   const auto n = static_cast<std::int64_t>(std::floor(o.seconds / core::ToSeconds(imu.output_period())));

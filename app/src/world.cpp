@@ -238,6 +238,8 @@ core::MapFrame FrameForGrid(const terrain::HeightGrid& grid) {
   return core::MapFrame(Eigen::Vector3d(grid.east_m(ci), grid.north_m(cj), grid.datum_m()));
 }
 
+core::LocalGravity GravityOf(const World& w) { return core::LocalGravity(*w.planet, w.latitude_rad, w.frame.origin_M().z()); }
+
 World BuildWorld(const SceneConfig& config, const StartupProgress& progress) {
   World w;
   auto lap = [&w, last = std::chrono::steady_clock::now()](const char* phase) mutable {

@@ -158,14 +158,12 @@ Eigen::Vector3d Imu::Corrupt(const Eigen::Vector3d& x, const TriadErrors& e, Tri
 
 ImuReading Imu::Sample(core::Time t_end, const std::function<ImuKinematics(core::Time)>& truth) {
   const Eigen::Matrix3d R_UB = config_.X_BU.linear().transpose();
-  const Eigen::Vector3d r = config_.X_BU.translation();
   Eigen::Vector3d w_sum = Eigen::Vector3d::Zero(), f_sum = Eigen::Vector3d::Zero();
   for (int k = 0; k < decimation_; ++k) {
     const core::Time t = t_end - core::FromSeconds(k / config_.model.internal_rate_hz);
     const ImuKinematics q = truth(t);
     w_sum += q.w_IB_B;
-    // Specific force at the IMU: f + ω̇×r + ω×(ω×r).
-    f_sum += q.f_B + q.dw_IB_B.cross(r) + q.w_IB_B.cross(q.w_IB_B.cross(r));
+    f_sum += q.f_U_B;
   }
   ImuReading out;
   out.t_true = t_end;

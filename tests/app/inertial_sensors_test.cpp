@@ -28,16 +28,16 @@ std::vector<vehicles::Waypoint> Curve() {
 }
 
 bool Same(const sensors::ImuKinematics& a, const sensors::ImuKinematics& b) {
-  return a.w_IB_B == b.w_IB_B && a.dw_IB_B == b.dw_IB_B && a.f_B == b.f_B;
+  return a.w_IB_B == b.w_IB_B && a.f_U_B == b.f_U_B;
 }
 
 }  // namespace
 
 TEST(VehicleKinematics, WhatIsFinalWhileTheTruthGrowsIsWhatTheWholeTruthGives) {
   const std::vector<vehicles::Waypoint> all = Curve();
-  VehicleKinematics whole(core::Mars(), 0.3);
+  VehicleKinematics whole(core::LocalGravity(core::Mars(), 0.3, 0.0), Eigen::Vector3d(0.2, -0.1, 0.3));
   whole.Update(vehicles::Trajectory(all), true);
-  VehicleKinematics growing(core::Mars(), 0.3);
+  VehicleKinematics growing(core::LocalGravity(core::Mars(), 0.3, 0.0), Eigen::Vector3d(0.2, -0.1, 0.3));
   vehicles::Trajectory truth({all.front()});
   std::size_t checked = 0;
   for (std::size_t k = 1; k < all.size(); ++k) {
@@ -58,13 +58,55 @@ TEST(VehicleKinematics, WhatIsFinalWhileTheTruthGrowsIsWhatTheWholeTruthGives) {
 }
 
 TEST(VehicleKinematics, AtRestItFeelsThePlanetsRotationAndGravity) {
-  VehicleKinematics k(core::Mars(), 0.0);
+  const core::LocalGravity gravity(core::Mars(), 0.0, 0.0);
+  VehicleKinematics k(gravity, Eigen::Vector3d::Zero());
   k.Update(vehicles::Trajectory({vehicles::Waypoint{0, Eigen::Isometry3d::Identity()},
                                  vehicles::Waypoint{core::FromSeconds(1.0), Eigen::Isometry3d::Identity()}}),
            true);
   const sensors::ImuKinematics q = k.At(core::FromSeconds(0.5));
   EXPECT_NEAR(q.w_IB_B.x(), core::Mars().rotation_rate_radps, 1e-15);  // at the equator, along north
-  EXPECT_NEAR(q.f_B.z(), -core::Mars().surface_gravity_mps2, 1e-12);   // specific force up: −g along z down
+  EXPECT_EQ(q.f_U_B, -gravity.g_N(Eigen::Vector3d::Zero()));            // specific force up: −g
+  EXPECT_NEAR(q.f_U_B.z(), -3.707, 0.001);
+}
+
+// Driving north at 1 m/s on the equator's plane feels no Coriolis force (v ∥ ω);
+// driving east feels 2·ω_IE·v upward, as a real accelerometer would.
+TEST(VehicleKinematics, DrivingEastFeelsTheCoriolisForce) {
+  const core::LocalGravity gravity(core::Mars(), 0.0, 0.0);
+  for (const int east : {0, 1}) {
+    std::vector<vehicles::Waypoint> w;
+    for (int i = 0; i <= 100; ++i) {
+      vehicles::Waypoint p{core::FromSeconds(0.01 * i), Eigen::Isometry3d::Identity()};
+      p.X_NB.translation() = Eigen::Vector3d(east ? 0 : 0.01 * i, east ? 0.01 * i : 0, 0);
+      w.push_back(p);
+    }
+    VehicleKinematics k(gravity, Eigen::Vector3d::Zero());
+    k.Update(vehicles::Trajectory(w), true);
+    const Eigen::Vector3d at = w[50].X_NB.translation();
+    const Eigen::Vector3d f = k.At(w[50].t).f_U_B + gravity.g_N(at);
+    const double coriolis_down = 2.0 * (gravity.w_IN_N().cross(east ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX())).z();
+    EXPECT_NEAR(f.z(), coriolis_down, 1e-12) << east;
+    EXPECT_NEAR(std::abs(f.z()), east ? 2 * core::Mars().rotation_rate_radps : 0.0, 1e-12) << east;
+  }
+}
+
+// A body spinning at 2 rad/s about its z axis with the case 0.5 m out along x:
+// the case feels the centripetal −ω²r, toward the axis.
+TEST(VehicleKinematics, TheCaseOffTheAxisFeelsTheCentripetalAcceleration) {
+  const core::LocalGravity gravity(core::Mars(), 0.0, 0.0);
+  std::vector<vehicles::Waypoint> w;
+  for (int i = 0; i <= 1000; ++i) {
+    vehicles::Waypoint p{core::FromSeconds(0.001 * i), Eigen::Isometry3d::Identity()};
+    p.X_NB.linear() = core::RotZ(2.0 * 0.001 * i);
+    w.push_back(p);
+  }
+  VehicleKinematics k(gravity, Eigen::Vector3d(0.5, 0, 0));
+  k.Update(vehicles::Trajectory(w), true);
+  const Eigen::Vector3d p_U = w[500].X_NB * Eigen::Vector3d(0.5, 0, 0);
+  const Eigen::Vector3d a_B = k.At(w[500].t).f_U_B + w[500].X_NB.linear().transpose() * gravity.g_N(p_U);
+  // (The case's 1 m/s adds a Coriolis term of 2ω_IE·v ≈ 1.4e-4 m/s².)
+  EXPECT_NEAR(a_B.x(), -2.0 * 2.0 * 0.5, 1e-3);
+  EXPECT_NEAR(a_B.y(), 0.0, 1e-3);
 }
 
 }  // namespace marssim::app

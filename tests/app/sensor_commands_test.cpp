@@ -53,7 +53,11 @@ TEST(ImuCommands, IdealStaticImuReadsExactlyThePlanet) {
   EXPECT_NEAR(g[0], 7.2921e-5 * std::cos(M_PI / 4), 1e-15);
   EXPECT_NEAR(g[1], 0.0, 1e-15);
   EXPECT_NEAR(g[2], -7.2921e-5 * std::sin(M_PI / 4), 1e-15);
-  EXPECT_NEAR(a[2], -9.81, 1e-12);
+  // Gravity at 45°, to J2 with the planet's rotation: the WGS 84 normal gravity
+  // (9.806199 m/s², Somigliana), within what the J2 truncation leaves.
+  EXPECT_NEAR(a[2], -9.806199, 1e-3);
+  EXPECT_NEAR(a[0], 0.0, 1e-3);
+  EXPECT_NEAR(a[1], 0.0, 1e-15);
 }
 
 TEST(BaroCommand, MarsDatumAndInversion) {

@@ -17,7 +17,7 @@ constexpr double kDegPerHour = core::kPi / 180.0 / 3600.0;
 ImuKinematics Static(const core::Planet& planet, double lat) {
   ImuKinematics k;
   k.w_IB_B = planet.rotation_rate_radps * Eigen::Vector3d(std::cos(lat), 0, -std::sin(lat));
-  k.f_B = Eigen::Vector3d(0, 0, -planet.surface_gravity_mps2);
+  k.f_U_B = Eigen::Vector3d(0, 0, -planet.surface_gravity_mps2);
   return k;
 }
 
@@ -126,22 +126,26 @@ TEST(Imu, ErrorsOffIsTheIdealSensor) {
   const ImuKinematics k = Static(core::Mars(), 0.5);
   for (int a = 0; a < 3; ++a) {
     EXPECT_DOUBLE_EQ(r.gyro[a].front(), k.w_IB_B[a]);
-    EXPECT_DOUBLE_EQ(r.accel[a].back(), k.f_B[a]);
+    EXPECT_DOUBLE_EQ(r.accel[a].back(), k.f_U_B[a]);
   }
 }
 
-TEST(Imu, LeverArmAddsCentripetalAndTangentialAcceleration) {
+// The case's axes, not its position, change what it reports (the position is
+// the truth's: see VehicleKinematics).
+TEST(Imu, ReportsInTheCasesAxes) {
   ImuConfig c;
   c.model = ImuPreset("adis16488");
   c.errors = false;
   c.X_BU.translation() = Eigen::Vector3d(0.5, 0, 0);
+  c.X_BU.linear() = core::RotZ(1.5707963267948966);  // U's x along B's y
   Imu imu(c, core::RandomStream(1));
   ImuKinematics k;
-  k.w_IB_B = Eigen::Vector3d(0, 0, 2.0);
-  k.dw_IB_B = Eigen::Vector3d(0, 0, 3.0);
+  k.w_IB_B = Eigen::Vector3d(0, 2.0, 0);
+  k.f_U_B = Eigen::Vector3d(1.0, 0, -3.0);
   const ImuReading s = imu.Sample(imu.output_period(), [&](core::Time) { return k; });
-  EXPECT_NEAR(s.accel_mps2.x(), -2.0 * 2.0 * 0.5, 1e-12);  // ω×(ω×r) = −ω² r
-  EXPECT_NEAR(s.accel_mps2.y(), 3.0 * 0.5, 1e-12);         // ω̇×r
+  EXPECT_NEAR(s.gyro_radps.x(), 2.0, 1e-12);
+  EXPECT_NEAR(s.accel_mps2.y(), -1.0, 1e-12);
+  EXPECT_NEAR(s.accel_mps2.z(), -3.0, 1e-12);
 }
 
 TEST(Imu, DecimationAveragesTheTruthAtTheInternalRate) {
@@ -166,7 +170,7 @@ TEST(Imu, SaturatesAtItsRangeAndIsDeterministic) {
   c.model = ImuPreset("adis16488");
   ImuKinematics k;
   k.w_IB_B = Eigen::Vector3d(core::DegToRad(1000), 0, 0);
-  k.f_B = Eigen::Vector3d(0, 0, -200.0);
+  k.f_U_B = Eigen::Vector3d(0, 0, -200.0);
   const Recording a = Record(c, k, 0.1, 5), b = Record(c, k, 0.1, 5);
   EXPECT_NEAR(a.gyro[0][0], core::DegToRad(450), 1e-6);
   EXPECT_NEAR(a.accel[2][0], -18.0 * 9.80665, 1e-3);
@@ -181,7 +185,7 @@ TEST(Imu, FlagsTheSamplesHeldAtItsRange) {
   Imu imu(c, core::RandomStream(3));
   ImuKinematics fast, calm;
   fast.w_IB_B = Eigen::Vector3d(0, 0, core::DegToRad(600));
-  calm.f_B = Eigen::Vector3d(0, 0, -3.71);
+  calm.f_U_B = Eigen::Vector3d(0, 0, -3.71);
   const ImuReading spinning = imu.Sample(imu.output_period(), [&](core::Time) { return fast; });
   EXPECT_TRUE(spinning.gyro_saturated);
   EXPECT_FALSE(spinning.accel_saturated);

@@ -6,6 +6,7 @@
 
 #include "marssim/app/scene_config.hpp"
 #include "marssim/core/frames.hpp"
+#include "marssim/core/gravity.hpp"
 #include "marssim/core/planet.hpp"
 #include "marssim/sensors/barometer.hpp"
 #include "marssim/sensors/imu.hpp"
@@ -67,6 +68,11 @@ struct World {
   /// reports them first in wall_time_by_phase_s.
   std::vector<std::pair<std::string, double>> startup_phases_s;
 };
+
+/// The planet's gravity and rotation in the scene's N frame, at the scene's
+/// latitude and the origin's elevation (DEM heights are above the areoid, not
+/// the ellipsoid: on Mars that moves g by under 0.1 %).
+core::LocalGravity GravityOf(const World& world);
 
 /// The terrain a scene asks for: a DEM (optionally cropped, resampled and
 /// detailed) or a generated one.

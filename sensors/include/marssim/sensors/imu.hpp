@@ -45,11 +45,12 @@ struct ImuConfig {
   Eigen::Isometry3d X_BU = Eigen::Isometry3d::Identity();  // the IMU case frame U on the body: lever arm and axes
 };
 
-/// Truth kinematics of the body frame B at one instant.
+/// What the IMU case feels at one instant: the inertial angular rate of the body
+/// and the specific force at the case's origin U (lever arm included by whoever
+/// computes the truth), both in body axes B.
 struct ImuKinematics {
   Eigen::Vector3d w_IB_B = Eigen::Vector3d::Zero();    // inertial angular rate of B (planet rotation included)
-  Eigen::Vector3d dw_IB_B = Eigen::Vector3d::Zero();   // its time derivative (angular acceleration)
-  Eigen::Vector3d f_B = Eigen::Vector3d::Zero();       // specific force at B's origin: a − g, in B
+  Eigen::Vector3d f_U_B = Eigen::Vector3d::Zero();     // specific force at U: a_U − γ(p_U), in B
 };
 
 struct ImuReading {
@@ -68,7 +69,8 @@ struct ImuReading {
 ///  first-order Gauss–Markov processes (τ = 10, 100, 1000 s) whose weight is set
 ///  so that the analytic Allan minimum equals the datasheet's in-run bias
 ///  stability (over τ ≤ kCalibrationMaxTau_s); w is white with the datasheet's ARW/VRW density.
-/// The lever arm adds ω×(ω×r) + ω̇×r to the specific force (r = p_BI_B).
+/// The truth is that of the case's origin (X_BU's translation is for whoever
+/// computes it); X_BU's rotation turns it into the case's axes.
 class Imu {
  public:
   Imu(const ImuConfig& config, core::RandomStream rng);

@@ -1,0 +1,46 @@
+#pragma once
+// The measurements that aid the INS, each a residual, Jacobian and noise for
+// NavigationFilter::Update. Each returns the normalised innovation squared.
+#include <Eigen/Geometry>
+
+#include "marssim/estimation/navigation_filter.hpp"
+
+namespace marssim::estimation {
+
+/// Where the IMU case sits on the body: X_BU (the stack's description of its
+/// own hardware), so that aids about the body B can be put to the INS's point U.
+struct ImuMounting {
+  Eigen::Isometry3d X_BU = Eigen::Isometry3d::Identity();
+};
+
+/// The body pose X_NB the filter believes (B = U·X_UB).
+Eigen::Isometry3d BodyPose(const NavigationFilter& f, const ImuMounting& m);
+
+/// Zero-velocity update: the vehicle stands still, v = 0 with σ per axis [m/s].
+double ZeroVelocity(NavigationFilter& f, double sigma_mps);
+
+/// Zero-angular-rate update: the body does not turn relative to N, so the mean raw
+/// gyro reading over a still window is the bias plus the planet's rotation:
+/// ω̄ = b_g + C_UN·ω_IN. `sigma_radps`: the mean's noise (ARW/√window).
+double ZeroAngularRate(NavigationFilter& f, const Eigen::Vector3d& mean_gyro_U, double sigma_radps);
+
+/// The body-frame velocity of B's origin: v_B = C_BN·(v_U − C_NB·(ω_NB_B × p_BU_B)).
+/// `axes` picks the components (x forward, y right, z down) measured as `value`
+/// with σ `sigma`: the non-holonomic constraints (y = z = 0, σ covering skid and
+/// bounce) and the wheel odometry's forward speed (x, σ covering slip).
+double BodyVelocity(NavigationFilter& f, const ImuMounting& m, const Eigen::Vector3i& axes, const Eigen::Vector3d& value,
+                    const Eigen::Vector3d& sigma);
+
+/// Barometric altitude of the body origin above the datum, h = h_O − z_B + b_h,
+/// with h_O the scene origin's elevation (N's z is down).
+double BaroAltitude(NavigationFilter& f, const ImuMounting& m, double altitude_m, double sigma_m, double origin_elevation_m);
+
+/// A position of the body origin in N with its covariance: the general aid
+/// (laser odometry, prior-map fixes).
+double BodyPosition(NavigationFilter& f, const ImuMounting& m, const Eigen::Vector3d& p_OB_N, const Eigen::Matrix3d& covariance);
+
+/// A pose of the body in N, with the covariance of [position; attitude error in N].
+double BodyPoseFix(NavigationFilter& f, const ImuMounting& m, const Eigen::Isometry3d& X_NB,
+                   const Eigen::Matrix<double, 6, 6>& covariance);
+
+}  // namespace marssim::estimation

@@ -1,0 +1,102 @@
+#include "marssim/estimation/navigation_aids.hpp"
+
+namespace marssim::estimation {
+namespace {
+
+using F = NavigationFilter;
+using Matrix = Eigen::MatrixXd;
+
+Matrix Jacobian(int rows) { return Matrix::Zero(rows, F::kStates); }
+
+Eigen::Matrix3d C_NU(const NavigationFilter& f) { return f.state().q_NU.toRotationMatrix(); }
+
+/// log of a rotation matrix, as a rotation vector.
+Eigen::Vector3d RotationVector(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd a(R);
+  return a.angle() * a.axis();
+}
+
+}  // namespace
+
+Eigen::Isometry3d BodyPose(const NavigationFilter& f, const ImuMounting& m) {
+  Eigen::Isometry3d X_NU = Eigen::Isometry3d::Identity();
+  X_NU.linear() = C_NU(f);
+  X_NU.translation() = f.state().p_OU_N;
+  return X_NU * m.X_BU.inverse();
+}
+
+double ZeroVelocity(NavigationFilter& f, double sigma) {
+  Matrix H = Jacobian(3);
+  H.block<3, 3>(0, F::kVelocity).setIdentity();
+  return f.Update(-f.state().v_NU_N, H, sigma * sigma * Matrix::Identity(3, 3));
+}
+
+double ZeroAngularRate(NavigationFilter& f, const Eigen::Vector3d& mean_gyro_U, double sigma) {
+  const Eigen::Matrix3d C_UN = C_NU(f).transpose();
+  const Eigen::Vector3d& w_IN = f.gravity().w_IN_N();
+  // C_UN,true·ω_IN = C_UN·(I − [ψ×])·ω_IN = C_UN·ω_IN + C_UN·[ω_IN×]·ψ.
+  Matrix H = Jacobian(3);
+  H.block<3, 3>(0, F::kGyroBias).setIdentity();
+  H.block<3, 3>(0, F::kAttitude) = C_UN * Skew(w_IN);
+  return f.Update(mean_gyro_U - f.gyro_bias() - C_UN * w_IN, H, sigma * sigma * Matrix::Identity(3, 3));
+}
+
+double BodyVelocity(NavigationFilter& f, const ImuMounting& m, const Eigen::Vector3i& axes, const Eigen::Vector3d& value,
+                    const Eigen::Vector3d& sigma) {
+  const Eigen::Matrix3d C_NB = C_NU(f) * m.X_BU.linear().transpose();
+  const Eigen::Matrix3d C_BN = C_NB.transpose();
+  const Eigen::Vector3d w_NB_B = m.X_BU.linear() * f.angular_rate_U() - C_BN * f.gravity().w_IN_N();
+  const Eigen::Vector3d v_B_N = f.state().v_NU_N - C_NB * w_NB_B.cross(m.X_BU.translation());
+  const Eigen::Vector3d v_B = C_BN * v_B_N;
+  const int rows = axes.sum();
+  Matrix H = Jacobian(rows);
+  Eigen::VectorXd y(rows);
+  Matrix R = Matrix::Zero(rows, rows);
+  for (int i = 0, r = 0; i < 3; ++i) {
+    if (!axes[i]) continue;
+    // C_BN,true·v = C_BN·(I − [ψ×])·v = C_BN·v + C_BN·[v×]·ψ.
+    H.block<1, 3>(r, F::kVelocity) = C_BN.row(i);
+    H.block<1, 3>(r, F::kAttitude) = (C_BN * Skew(v_B_N)).row(i);
+    y(r) = value(i) - v_B(i);
+    R(r, r) = sigma(i) * sigma(i);
+    ++r;
+  }
+  return f.Update(y, H, R);
+}
+
+double BaroAltitude(NavigationFilter& f, const ImuMounting& m, double altitude, double sigma, double origin_elevation) {
+  const double z_B = BodyPose(f, m).translation().z();
+  Matrix H = Jacobian(1);
+  H(0, F::kPosition + 2) = -1.0;
+  H(0, F::kBaroBias) = 1.0;
+  Eigen::VectorXd y(1);
+  y(0) = altitude - (origin_elevation - z_B + f.baro_bias());
+  return f.Update(y, H, Matrix::Constant(1, 1, sigma * sigma));
+}
+
+double BodyPosition(NavigationFilter& f, const ImuMounting& m, const Eigen::Vector3d& p_OB_N, const Eigen::Matrix3d& cov) {
+  // p_B = p_U − C_NB·r; C_NB,true·r = C_NB·r + ψ × (C_NB·r), so p_B,true = p̂_B + δp + [(C_NB·r)×]·ψ.
+  const Eigen::Isometry3d X_NB = BodyPose(f, m);
+  const Eigen::Vector3d r_N = X_NB.linear() * m.X_BU.translation();
+  Matrix H = Jacobian(3);
+  H.block<3, 3>(0, F::kPosition).setIdentity();
+  H.block<3, 3>(0, F::kAttitude) = Skew(r_N);
+  return f.Update(p_OB_N - X_NB.translation(), H, cov);
+}
+
+double BodyPoseFix(NavigationFilter& f, const ImuMounting& m, const Eigen::Isometry3d& X_NB_measured,
+                   const Eigen::Matrix<double, 6, 6>& cov) {
+  const Eigen::Isometry3d X_NB = BodyPose(f, m);
+  const Eigen::Vector3d r_N = X_NB.linear() * m.X_BU.translation();
+  Matrix H = Jacobian(6);
+  H.block<3, 3>(0, F::kPosition).setIdentity();
+  H.block<3, 3>(0, F::kAttitude) = Skew(r_N);
+  H.block<3, 3>(3, F::kAttitude).setIdentity();
+  Eigen::VectorXd y(6);
+  y.head<3>() = X_NB_measured.translation() - X_NB.translation();
+  // The attitude error in N: C_meas = exp([ψ×])·C_estimate.
+  y.tail<3>() = RotationVector(X_NB_measured.linear() * X_NB.linear().transpose());
+  return f.Update(y, H, cov);
+}
+
+}  // namespace marssim::estimation

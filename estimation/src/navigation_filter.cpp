@@ -1,0 +1,101 @@
+#include "marssim/estimation/navigation_filter.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+
+namespace marssim::estimation {
+namespace {
+
+using Block3 = Eigen::Matrix3d;
+
+/// ∂g_N/∂p by central differences over 1 m (the gradient varies by 1e-9 of
+/// itself over that span).
+Block3 GravityGradient(const core::LocalGravity& g, const Eigen::Vector3d& p) {
+  Block3 G;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d d = 0.5 * Eigen::Vector3d::Unit(i);
+    G.col(i) = g.g_N(p + d) - g.g_N(p - d);
+  }
+  return G;
+}
+
+}  // namespace
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+NavigationFilter::NavigationFilter(const core::LocalGravity& gravity, const ImuNoiseFigures& imu,
+                                   const InertialState& initial, const Covariance& P0, double baro_bias_walk,
+                                   const Eigen::Vector3d& initial_gyro_bias)
+    : ins_(gravity, initial), imu_(imu), baro_bias_walk_(baro_bias_walk), P_(P0), b_g_(initial_gyro_bias) {}
+
+void NavigationFilter::Propagate(const ImuIncrement& raw) {
+  const double tau = raw.dt_s;
+  ImuIncrement corrected = raw;
+  corrected.dtheta_rad -= b_g_ * tau;
+  corrected.dv_mps -= b_a_ * tau;
+  w_U_ = corrected.dtheta_rad / tau;
+  f_U_ = corrected.dv_mps / tau;
+  const Block3 C_NU = ins_.state().q_NU.toRotationMatrix();
+  const Eigen::Vector3d p = ins_.state().p_OU_N;
+  ins_.Propagate(corrected);
+
+  const Eigen::Vector3d& w_IN = ins_.gravity().w_IN_N();
+  Covariance F = Covariance::Zero();
+  F.block<3, 3>(kPosition, kVelocity) = Block3::Identity();
+  F.block<3, 3>(kVelocity, kPosition) = GravityGradient(ins_.gravity(), p);
+  F.block<3, 3>(kVelocity, kVelocity) = -2.0 * Skew(w_IN);
+  // The specific force in the attitude-error coupling is low-passed: the raw
+  // sample's white noise would act as an excitation the filter takes for
+  // information, and at rest it would let the tilt and the horizontal
+  // accelerometer bias seem separable when they are not (a spurious observability).
+  const Eigen::Vector3d f_N = C_NU * f_U_;
+  f_N_smoothed_ = has_f_ ? (f_N_smoothed_ + std::min(1.0, tau / kForceSmoothing_s) * (f_N - f_N_smoothed_)).eval() : f_N;
+  has_f_ = true;
+  F.block<3, 3>(kVelocity, kAttitude) = -Skew(f_N_smoothed_);
+  F.block<3, 3>(kVelocity, kAccelBias) = -C_NU;
+  F.block<3, 3>(kAttitude, kAttitude) = -Skew(w_IN);
+  F.block<3, 3>(kAttitude, kGyroBias) = -C_NU;
+  const Covariance Phi = Covariance::Identity() + F * tau + 0.5 * (F * F) * (tau * tau);
+
+  // White-noise spectral densities (isotropic, so C_NU·Q·C_NUᵀ = Q).
+  StateVector q = StateVector::Zero();
+  const double vrw = imu_.accel_noise_density, arw = imu_.gyro_noise_density;
+  const double bg = imu_.gyro_bias_instability, ba = imu_.accel_bias_instability, T = imu_.bias_wander_time_s;
+  q.segment<3>(kVelocity).setConstant(vrw * vrw);
+  q.segment<3>(kAttitude).setConstant(arw * arw);
+  q.segment<3>(kGyroBias).setConstant(2.0 * bg * bg / T);
+  q.segment<3>(kAccelBias).setConstant(2.0 * ba * ba / T);
+  q(kBaroBias) = baro_bias_walk_ * baro_bias_walk_;
+  const Covariance Q = q.asDiagonal();
+  // Trapezoidal discretisation of the process noise (Groves eq. 3.46 to first order in Φ).
+  P_ = Phi * P_ * Phi.transpose() + 0.5 * (Phi * Q * Phi.transpose() + Q) * tau;
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+}
+
+double NavigationFilter::Update(const Eigen::VectorXd& y, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R) {
+  const Eigen::MatrixXd PHt = P_ * H.transpose();
+  const Eigen::MatrixXd S = H * PHt + R;
+  const Eigen::LDLT<Eigen::MatrixXd> S_ldlt(S);
+  const Eigen::MatrixXd K = S_ldlt.solve(PHt.transpose()).transpose();
+  const StateVector dx = K * y;
+  // Joseph form: stays symmetric and positive through rounding (Groves eq. 3.58).
+  const Covariance I_KH = Covariance::Identity() - K * H;
+  P_ = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+
+  InertialState& s = ins_.mutable_state();
+  s.p_OU_N += dx.segment<3>(kPosition);
+  s.v_NU_N += dx.segment<3>(kVelocity);
+  s.q_NU = (RotationVectorToQuaternion(dx.segment<3>(kAttitude)) * s.q_NU).normalized();
+  b_g_ += dx.segment<3>(kGyroBias);
+  b_a_ += dx.segment<3>(kAccelBias);
+  b_h_ += dx(kBaroBias);
+  return y.dot(S_ldlt.solve(y));
+}
+
+}  // namespace marssim::estimation

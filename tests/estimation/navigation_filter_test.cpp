@@ -1,0 +1,114 @@
+// The loosely coupled filter on synthetic IMU data with the ADIS16488's
+// datasheet errors: static alignment on Mars, then aided driving.
+#include "marssim/estimation/navigation_filter.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "marssim/core/random.hpp"
+#include "marssim/core/rotation.hpp"
+#include "marssim/estimation/alignment.hpp"
+#include "marssim/estimation/navigation_aids.hpp"
+#include "synthetic_motion.hpp"
+
+namespace marssim::estimation {
+namespace {
+
+using testing::IdealIncrement;
+using testing::Motion;
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+/// ADIS16488 datasheet figures (Rev. G): ARW 0.26 °/√h, VRW 0.029 m/s/√h, in-run
+/// bias 5.1 °/h and 0.1 mg, bias repeatability ±0.2 °/s and ±16 mg (taken as 1σ).
+ImuNoiseFigures Adis16488() {
+  ImuNoiseFigures f;
+  f.gyro_noise_density = 0.26 * kDeg / 60.0;
+  f.accel_noise_density = 0.029 / 60.0;
+  f.gyro_bias_instability = 5.1 * kDeg / 3600.0;
+  f.accel_bias_instability = 0.1e-3 * 9.80665;
+  f.gyro_turn_on_bias = 0.2 * kDeg;
+  f.accel_turn_on_bias = 16e-3 * 9.80665;
+  return f;
+}
+
+/// A simulated IMU of those figures: constant turn-on biases drawn once, white noise.
+struct NoisyImu {
+  ImuNoiseFigures f;
+  core::RandomStream rng;
+  Eigen::Vector3d b_g, b_a;
+  NoisyImu(const ImuNoiseFigures& figures, std::uint64_t seed) : f(figures), rng(seed) {
+    for (int i = 0; i < 3; ++i) b_g[i] = f.gyro_turn_on_bias * rng.Normal();
+    for (int i = 0; i < 3; ++i) b_a[i] = f.accel_turn_on_bias * rng.Normal();
+  }
+  ImuIncrement Corrupt(ImuIncrement in) {
+    const double tau = in.dt_s;
+    for (int i = 0; i < 3; ++i) in.dtheta_rad[i] += b_g[i] * tau + f.gyro_noise_density * std::sqrt(tau) * rng.Normal();
+    for (int i = 0; i < 3; ++i) in.dv_mps[i] += b_a[i] * tau + f.accel_noise_density * std::sqrt(tau) * rng.Normal();
+    return in;
+  }
+};
+
+/// Attitude error ψ (C_true = exp(ψ)·C_estimate) as a rotation vector in N.
+Eigen::Vector3d AttitudeError(const Eigen::Matrix3d& R_true, const Eigen::Quaterniond& q_est) {
+  const Eigen::AngleAxisd a(R_true * q_est.toRotationMatrix().transpose());
+  return a.angle() * a.axis();
+}
+
+}  // namespace
+
+// Two minutes standing still: zero-velocity and zero-rate updates find the gyro
+// biases (±0.2 °/s, 50 times the planet's rotation) to a thousandth of a degree
+// per second, and the vertical accelerometer bias; the horizontal ones stay
+// hidden in the tilt. (That the tilt's σ stays at b/g is not yet so: see the note
+// of the navigation issue.)
+TEST(NavigationFilter, StaticAlignmentFindsTheGyroBiasesAndTheVerticalAccelerometerBias) {
+  const core::LocalGravity gravity(core::Mars(), 0.3, -2000.0);
+  const ImuNoiseFigures fig = Adis16488();
+  const double g = gravity.g_N(Eigen::Vector3d::Zero()).norm();
+  for (std::uint64_t seed : {11u, 12u, 13u}) {
+    NoisyImu imu(fig, seed);
+    const Eigen::Matrix3d R_true = core::RotationFromYawPitchRoll(0.5, 0.02, -0.01);
+    Motion still{[&](double) { return R_true; }, [](double) { return Eigen::Vector3d::Zero(); }};
+    const double tau = 1.0 / 200.0;
+    const ImuIncrement ideal = IdealIncrement(still, gravity, 0.0, tau, 1);
+    // Level from the first second's mean specific force, heading 1° off (σ 2°).
+    Eigen::Vector3d w_mean = Eigen::Vector3d::Zero(), f_mean = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 200; ++k) {
+      const ImuIncrement raw = imu.Corrupt(ideal);
+      w_mean += raw.dtheta_rad / tau / 200.0;
+      f_mean += raw.dv_mps / tau / 200.0;
+    }
+    InitialUncertainty u;
+    u.heading_rad = 2.0 * kDeg;
+    const AlignmentPrior prior = CoarseAlignment(w_mean, f_mean, 1.0, 0.5 + 1.0 * kDeg, Eigen::Vector3d::Zero(), u, fig, gravity);
+    NavigationFilter filter(gravity, fig, prior.state, prior.covariance, 0.0, prior.gyro_bias);
+    Eigen::Vector3d gyro_sum = Eigen::Vector3d::Zero();
+    for (int k = 1; k <= 200 * 120; ++k) {
+      const ImuIncrement raw = imu.Corrupt(ideal);
+      filter.Propagate(raw);
+      gyro_sum += raw.dtheta_rad / tau;
+      if (k % 20 == 0) ZeroVelocity(filter, 0.001);
+      if (k % 200 == 0) {
+        ZeroAngularRate(filter, gyro_sum / 200.0, fig.gyro_noise_density);
+        gyro_sum.setZero();
+      }
+    }
+    const NavigationFilter::Covariance& P = filter.covariance();
+    const Eigen::Vector3d bg_err = imu.b_g - filter.gyro_bias();
+    const Eigen::Vector3d psi = AttitudeError(R_true, filter.state().q_NU);
+    std::printf("seed %llu: gyro bias error %.2g %.2g %.2g deg/s (sigma %.2g); tilt error %.3g %.3g mrad, sigma %.3g "
+                "(b/g %.3g)\n",
+                static_cast<unsigned long long>(seed), bg_err.x() / kDeg, bg_err.y() / kDeg, bg_err.z() / kDeg,
+                std::sqrt(P(9, 9)) / kDeg, 1e3 * psi.x(), 1e3 * psi.y(), 1e3 * std::sqrt(P(6, 6)), 1e3 * fig.accel_turn_on_bias / g);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_LT(std::abs(bg_err[i]), 3 * std::sqrt(P(9 + i, 9 + i))) << seed << " axis " << i;
+      EXPECT_LT(std::sqrt(P(9 + i, 9 + i)), 0.005 * kDeg) << seed << " axis " << i;
+    }
+    // The vertical accelerometer bias is seen through the zero vertical velocity.
+    EXPECT_LT(std::sqrt(P(14, 14)), 0.05 * fig.accel_turn_on_bias);
+  }
+}
+
+}  // namespace marssim::estimation

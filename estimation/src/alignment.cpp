@@ -32,17 +32,16 @@ AlignmentPrior CoarseAlignment(const Eigen::Vector3d& w, const Eigen::Vector3d& 
   P.block<3, 3>(F::kGyroBias, F::kGyroBias) = bg * bg * Eigen::Matrix3d::Identity();
   const Eigen::Matrix3d P_b = ba * ba * Eigen::Matrix3d::Identity();
   P.block<3, 3>(F::kAccelBias, F::kAccelBias) = P_b;
-  // ψ_h = A·δb_a: the level the biased accelerometers define.
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  A(0, 1) = 1.0 / g;
-  A(1, 0) = -1.0 / g;
-  A = A * C_NU;
+  // The level the biased accelerometers define: C_estimate·(f + b_a) ∥ C_true·f
+  // makes ψ × f = b_a⊥, so ψ⊥ = A·δb_a with A = [f_U×]/|f|² (ψ in U); about
+  // f itself (the heading) the scene's σ.
+  const Eigen::Vector3d f_hat = f.normalized();
+  const Eigen::Matrix3d A = Skew(f) / f.squaredNorm();
   const double level_noise = imu.accel_noise_density / (g * std::sqrt(averaging_s));
-  Eigen::Matrix3d P_psi = A * P_b * A.transpose();
-  P_psi(0, 0) += level_noise * level_noise;
-  P_psi(1, 1) += level_noise * level_noise;
-  P_psi(2, 2) = u.heading_rad * u.heading_rad;
-  P.block<3, 3>(F::kAttitude, F::kAttitude) = P_psi;
+  const Eigen::Matrix3d along = f_hat * f_hat.transpose();
+  P.block<3, 3>(F::kAttitude, F::kAttitude) = A * P_b * A.transpose() +
+                                              level_noise * level_noise * (Eigen::Matrix3d::Identity() - along) +
+                                              u.heading_rad * u.heading_rad * along;
   P.block<3, 3>(F::kAttitude, F::kAccelBias) = A * P_b;
   P.block<3, 3>(F::kAccelBias, F::kAttitude) = (A * P_b).transpose();
   P(F::kBaroBias, F::kBaroBias) = u.baro_bias_m * u.baro_bias_m;

@@ -16,6 +16,13 @@ Eigen::Vector3d RotationVector(const Eigen::Matrix3d& R) {
   return a.angle() * a.axis();
 }
 
+/// ∂p_B/∂ψ: p_B = p_U − C_NU·r_U with r_U = C_UB·p_BU_B, and
+/// C_NU,true·r_U = C_NU·r_U + C_NU·(ψ × r_U), so p_B,true = p̂_B + δp + C_NU·[r_U×]·ψ.
+Eigen::Matrix3d LeverArmJacobian(const NavigationFilter& f, const ImuMounting& m) {
+  const Eigen::Vector3d r_U = m.X_BU.linear().transpose() * m.X_BU.translation();
+  return C_NU(f) * Skew(r_U);
+}
+
 }  // namespace
 
 Eigen::Isometry3d BodyPose(const NavigationFilter& f, const ImuMounting& m) {
@@ -32,13 +39,12 @@ double ZeroVelocity(NavigationFilter& f, double sigma) {
 }
 
 double ZeroAngularRate(NavigationFilter& f, const Eigen::Vector3d& mean_gyro_U, double sigma) {
-  const Eigen::Matrix3d C_UN = C_NU(f).transpose();
-  const Eigen::Vector3d& w_IN = f.gravity().w_IN_N();
-  // C_UN,true·ω_IN = C_UN·(I − [ψ×])·ω_IN = C_UN·ω_IN + C_UN·[ω_IN×]·ψ.
+  const Eigen::Vector3d w_IN_U = C_NU(f).transpose() * f.gravity().w_IN_N();
+  // C_UN,true·ω_IN = (I − [ψ×])·C_UN·ω_IN = C_UN·ω_IN + [(C_UN·ω_IN)×]·ψ.
   Matrix H = Jacobian(3);
   H.block<3, 3>(0, F::kGyroBias).setIdentity();
-  H.block<3, 3>(0, F::kAttitude) = C_UN * Skew(w_IN);
-  return f.Update(mean_gyro_U - f.gyro_bias() - C_UN * w_IN, H, sigma * sigma * Matrix::Identity(3, 3));
+  H.block<3, 3>(0, F::kAttitude) = Skew(w_IN_U);
+  return f.Update(mean_gyro_U - f.gyro_bias() - w_IN_U, H, sigma * sigma * Matrix::Identity(3, 3));
 }
 
 double BodyVelocity(NavigationFilter& f, const ImuMounting& m, const Eigen::Vector3i& axes, const Eigen::Vector3d& value,
@@ -48,15 +54,17 @@ double BodyVelocity(NavigationFilter& f, const ImuMounting& m, const Eigen::Vect
   const Eigen::Vector3d w_NB_B = m.X_BU.linear() * f.angular_rate_U() - C_BN * f.gravity().w_IN_N();
   const Eigen::Vector3d v_B_N = f.state().v_NU_N - C_NB * w_NB_B.cross(m.X_BU.translation());
   const Eigen::Vector3d v_B = C_BN * v_B_N;
+  const Eigen::Matrix3d& C_BU = m.X_BU.linear();
+  const Eigen::Vector3d v_U = C_NU(f).transpose() * v_B_N;
   const int rows = axes.sum();
   Matrix H = Jacobian(rows);
   Eigen::VectorXd y(rows);
   Matrix R = Matrix::Zero(rows, rows);
   for (int i = 0, r = 0; i < 3; ++i) {
     if (!axes[i]) continue;
-    // C_BN,true·v = C_BN·(I − [ψ×])·v = C_BN·v + C_BN·[v×]·ψ.
+    // C_BN,true·v = C_BU·(I − [ψ×])·C_UN·v = C_BN·v + C_BU·[(C_UN·v)×]·ψ.
     H.block<1, 3>(r, F::kVelocity) = C_BN.row(i);
-    H.block<1, 3>(r, F::kAttitude) = (C_BN * Skew(v_B_N)).row(i);
+    H.block<1, 3>(r, F::kAttitude) = (C_BU * Skew(v_U)).row(i);
     y(r) = value(i) - v_B(i);
     R(r, r) = sigma(i) * sigma(i);
     ++r;
@@ -75,27 +83,24 @@ double BaroAltitude(NavigationFilter& f, const ImuMounting& m, double altitude, 
 }
 
 double BodyPosition(NavigationFilter& f, const ImuMounting& m, const Eigen::Vector3d& p_OB_N, const Eigen::Matrix3d& cov) {
-  // p_B = p_U − C_NB·r; C_NB,true·r = C_NB·r + ψ × (C_NB·r), so p_B,true = p̂_B + δp + [(C_NB·r)×]·ψ.
   const Eigen::Isometry3d X_NB = BodyPose(f, m);
-  const Eigen::Vector3d r_N = X_NB.linear() * m.X_BU.translation();
   Matrix H = Jacobian(3);
   H.block<3, 3>(0, F::kPosition).setIdentity();
-  H.block<3, 3>(0, F::kAttitude) = Skew(r_N);
+  H.block<3, 3>(0, F::kAttitude) = LeverArmJacobian(f, m);
   return f.Update(p_OB_N - X_NB.translation(), H, cov);
 }
 
 double BodyPoseFix(NavigationFilter& f, const ImuMounting& m, const Eigen::Isometry3d& X_NB_measured,
                    const Eigen::Matrix<double, 6, 6>& cov) {
   const Eigen::Isometry3d X_NB = BodyPose(f, m);
-  const Eigen::Vector3d r_N = X_NB.linear() * m.X_BU.translation();
   Matrix H = Jacobian(6);
   H.block<3, 3>(0, F::kPosition).setIdentity();
-  H.block<3, 3>(0, F::kAttitude) = Skew(r_N);
+  H.block<3, 3>(0, F::kAttitude) = LeverArmJacobian(f, m);
   H.block<3, 3>(3, F::kAttitude).setIdentity();
   Eigen::VectorXd y(6);
   y.head<3>() = X_NB_measured.translation() - X_NB.translation();
-  // The attitude error in N: C_meas = exp([ψ×])·C_estimate.
-  y.tail<3>() = RotationVector(X_NB_measured.linear() * X_NB.linear().transpose());
+  // The attitude error in U: C_NU,measured = C_NB,measured·C_BU = C_NU·exp([ψ×]).
+  y.tail<3>() = RotationVector(C_NU(f).transpose() * X_NB_measured.linear() * m.X_BU.linear());
   return f.Update(y, H, cov);
 }
 

@@ -45,21 +45,23 @@ void NavigationFilter::Propagate(const ImuIncrement& raw) {
   ins_.Propagate(corrected);
 
   const Eigen::Vector3d& w_IN = ins_.gravity().w_IN_N();
+  // The specific force in the attitude-error coupling is the raw reading,
+  // low-passed: any change of it is, to the filter, a motion that tells tilt
+  // from accelerometer bias. The sample's white noise, or the bias estimate
+  // moving, would so give a still vehicle a spurious observability, and the
+  // filter would come to believe in a tilt it cannot see (Huang et al. 2010's
+  // inconsistency; the raw reading is a first-estimate Jacobian for b_a).
+  const Eigen::Vector3d f_raw = raw.dv_mps / tau;
+  f_U_smoothed_ = has_f_ ? (f_U_smoothed_ + std::min(1.0, tau / kForceSmoothing_s) * (f_raw - f_U_smoothed_)).eval() : f_raw;
+  has_f_ = true;
   Covariance F = Covariance::Zero();
   F.block<3, 3>(kPosition, kVelocity) = Block3::Identity();
   F.block<3, 3>(kVelocity, kPosition) = GravityGradient(ins_.gravity(), p);
   F.block<3, 3>(kVelocity, kVelocity) = -2.0 * Skew(w_IN);
-  // The specific force in the attitude-error coupling is low-passed: the raw
-  // sample's white noise would act as an excitation the filter takes for
-  // information, and at rest it would let the tilt and the horizontal
-  // accelerometer bias seem separable when they are not (a spurious observability).
-  const Eigen::Vector3d f_N = C_NU * f_U_;
-  f_N_smoothed_ = has_f_ ? (f_N_smoothed_ + std::min(1.0, tau / kForceSmoothing_s) * (f_N - f_N_smoothed_)).eval() : f_N;
-  has_f_ = true;
-  F.block<3, 3>(kVelocity, kAttitude) = -Skew(f_N_smoothed_);
+  F.block<3, 3>(kVelocity, kAttitude) = -C_NU * Skew(f_U_smoothed_);
   F.block<3, 3>(kVelocity, kAccelBias) = -C_NU;
-  F.block<3, 3>(kAttitude, kAttitude) = -Skew(w_IN);
-  F.block<3, 3>(kAttitude, kGyroBias) = -C_NU;
+  F.block<3, 3>(kAttitude, kAttitude) = -Skew(w_U_);
+  F.block<3, 3>(kAttitude, kGyroBias) = -Block3::Identity();
   const Covariance Phi = Covariance::Identity() + F * tau + 0.5 * (F * F) * (tau * tau);
 
   // White-noise spectral densities (isotropic, so C_NU·Q·C_NUᵀ = Q).
@@ -91,7 +93,7 @@ double NavigationFilter::Update(const Eigen::VectorXd& y, const Eigen::MatrixXd&
   InertialState& s = ins_.mutable_state();
   s.p_OU_N += dx.segment<3>(kPosition);
   s.v_NU_N += dx.segment<3>(kVelocity);
-  s.q_NU = (RotationVectorToQuaternion(dx.segment<3>(kAttitude)) * s.q_NU).normalized();
+  s.q_NU = (s.q_NU * RotationVectorToQuaternion(dx.segment<3>(kAttitude))).normalized();
   b_g_ += dx.segment<3>(kGyroBias);
   b_a_ += dx.segment<3>(kAccelBias);
   b_h_ += dx(kBaroBias);

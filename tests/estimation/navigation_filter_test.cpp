@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <functional>
 
 #include "marssim/core/random.hpp"
 #include "marssim/core/rotation.hpp"
@@ -50,9 +52,9 @@ struct NoisyImu {
   }
 };
 
-/// Attitude error ψ (C_true = exp(ψ)·C_estimate) as a rotation vector in N.
+/// Attitude error ψ (C_true = C_estimate·exp(ψ)) as a rotation vector in U.
 Eigen::Vector3d AttitudeError(const Eigen::Matrix3d& R_true, const Eigen::Quaterniond& q_est) {
-  const Eigen::AngleAxisd a(R_true * q_est.toRotationMatrix().transpose());
+  const Eigen::AngleAxisd a(q_est.toRotationMatrix().transpose() * R_true);
   return a.angle() * a.axis();
 }
 
@@ -60,10 +62,9 @@ Eigen::Vector3d AttitudeError(const Eigen::Matrix3d& R_true, const Eigen::Quater
 
 // Two minutes standing still: zero-velocity and zero-rate updates find the gyro
 // biases (±0.2 °/s, 50 times the planet's rotation) to a thousandth of a degree
-// per second, and the vertical accelerometer bias; the horizontal ones stay
-// hidden in the tilt. (That the tilt's σ stays at b/g is not yet so: see the note
-// of the navigation issue.)
-TEST(NavigationFilter, StaticAlignmentFindsTheGyroBiasesAndTheVerticalAccelerometerBias) {
+// per second, and the vertical accelerometer bias, while the horizontal ones
+// stay hidden in the tilt — which the covariance must say, at b/g.
+TEST(NavigationFilter, StaticAlignmentFindsTheGyroBiasesAndOwnsTheTiltItCannotSee) {
   const core::LocalGravity gravity(core::Mars(), 0.3, -2000.0);
   const ImuNoiseFigures fig = Adis16488();
   const double g = gravity.g_N(Eigen::Vector3d::Zero()).norm();
@@ -106,8 +107,90 @@ TEST(NavigationFilter, StaticAlignmentFindsTheGyroBiasesAndTheVerticalAccelerome
       EXPECT_LT(std::abs(bg_err[i]), 3 * std::sqrt(P(9 + i, 9 + i))) << seed << " axis " << i;
       EXPECT_LT(std::sqrt(P(9 + i, 9 + i)), 0.005 * kDeg) << seed << " axis " << i;
     }
+    for (int i = 0; i < 2; ++i) {
+      // The tilt stays as uncertain as the accelerometer bias makes it, and the truth lies inside.
+      EXPECT_NEAR(std::sqrt(P(6 + i, 6 + i)) / (fig.accel_turn_on_bias / g), 1.0, 0.1) << seed;
+      EXPECT_LT(std::abs(psi[i]), 3 * std::sqrt(P(6 + i, 6 + i))) << seed;
+    }
     // The vertical accelerometer bias is seen through the zero vertical velocity.
     EXPECT_LT(std::sqrt(P(14, 14)), 0.05 * fig.accel_turn_on_bias);
+  }
+}
+
+/// A level drive in N: still for 20 s, then speeding up over 5 s to 0.5 m/s on a
+/// circle of 25 m, turning right. `speed` gives the forward speed at t.
+Motion CircleDrive(std::function<double(double)>* speed) {
+  auto arc = [](double t) {
+    if (t < 20) return 0.0;
+    const double x = std::min(1.0, (t - 20) / 5);
+    return 2.5 * (x * x * x - 0.5 * x * x * x * x) + (t > 25 ? 0.5 * (t - 25) : 0.0);
+  };
+  *speed = [](double t) {
+    const double x = std::clamp((t - 20) / 5, 0.0, 1.0);
+    return 0.5 * x * x * (3 - 2 * x);
+  };
+  const double r = 25.0;
+  return Motion{[=](double t) { return core::RotZ(arc(t) / r); },
+                [=](double t) { return Eigen::Vector3d(r * std::sin(arc(t) / r), r * (1 - std::cos(arc(t) / r)), 0.0); }};
+}
+
+// Aligned for 20 s, then driven 160 m round a circle with the non-holonomic
+// constraints and a wheel-odometry speed (1 cm/s noise) at 10 Hz: the final
+// horizontal error stays under 1 % of the distance and inside 3σ of the filter.
+TEST(NavigationFilter, NonHolonomicConstraintsAndOdometryHoldTheDriveToAPercent) {
+  const core::LocalGravity gravity(core::Mars(), 0.3, 0.0);
+  const ImuNoiseFigures fig = Adis16488();
+  std::function<double(double)> speed;
+  const Motion drive = CircleDrive(&speed);
+  const double tau = 1.0 / 200.0;
+  for (std::uint64_t seed : {21u, 22u, 23u}) {
+    NoisyImu imu(fig, seed);
+    core::RandomStream odometry_noise(seed + 100);
+    Eigen::Vector3d w_mean = Eigen::Vector3d::Zero(), f_mean = Eigen::Vector3d::Zero();
+    int k = 0;
+    for (; k < 200; ++k) {
+      const ImuIncrement raw = imu.Corrupt(IdealIncrement(drive, gravity, k * tau, tau, 1));
+      w_mean += raw.dtheta_rad / tau / 200.0;
+      f_mean += raw.dv_mps / tau / 200.0;
+    }
+    // The landing site's pose as the scene states it: drawn from its own σ.
+    InitialUncertainty u;
+    u.heading_rad = 0.5 * kDeg;
+    const double heading = u.heading_rad * odometry_noise.Normal();
+    Eigen::Vector3d p0 = drive.p_OU_N(k * tau);
+    for (int i = 0; i < 3; ++i) p0[i] += u.position_m[i] * odometry_noise.Normal();
+    const AlignmentPrior prior = CoarseAlignment(w_mean, f_mean, 1.0, heading, p0, u, fig, gravity);
+    NavigationFilter filter(gravity, fig, prior.state, prior.covariance, 0.0, prior.gyro_bias);
+    Eigen::Vector3d gyro_sum = Eigen::Vector3d::Zero();
+    double nees_sum = 0.0;
+    int epochs = 0;
+    const int end = static_cast<int>(345.0 / tau);
+    for (; k < end; ++k) {
+      const double t = (k + 1) * tau;
+      const ImuIncrement raw = imu.Corrupt(IdealIncrement(drive, gravity, k * tau, tau, 2));
+      filter.Propagate(raw);
+      gyro_sum += raw.dtheta_rad / tau;
+      if ((k + 1) % 20 != 0) continue;
+      if (t <= 20.0) {
+        ZeroVelocity(filter, 0.001);
+        ZeroAngularRate(filter, gyro_sum / 20.0, fig.gyro_noise_density / std::sqrt(0.1));
+      } else {
+        BodyVelocity(filter, ImuMounting{}, Eigen::Vector3i(1, 1, 1),
+                     Eigen::Vector3d(speed(t) + 0.01 * odometry_noise.Normal(), 0, 0), Eigen::Vector3d(0.01, 0.02, 0.02));
+      }
+      gyro_sum.setZero();
+      const Eigen::Vector3d e = drive.p_OU_N(t) - filter.state().p_OU_N;
+      nees_sum += e.dot(filter.covariance().block<3, 3>(0, 0).ldlt().solve(e));
+      ++epochs;
+    }
+    const double t_end = end * tau;
+    const double distance = 2.5 * 0.5 + 0.5 * (t_end - 25);
+    const Eigen::Vector2d e = (drive.p_OU_N(t_end) - filter.state().p_OU_N).head<2>();
+    const double sigma = std::sqrt(filter.covariance().block<2, 2>(0, 0).trace());
+    std::printf("seed %llu: %.0f m driven, horizontal error %.3f m (%.2f %%), 1σ %.3f m, mean position NEES %.2f\n",
+                static_cast<unsigned long long>(seed), distance, e.norm(), 100 * e.norm() / distance, sigma, nees_sum / epochs);
+    EXPECT_LT(e.norm(), 0.01 * distance) << seed;
+    EXPECT_LT(e.norm(), 3 * sigma) << seed;
   }
 }
 

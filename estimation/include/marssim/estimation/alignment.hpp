@@ -29,12 +29,13 @@ struct AlignmentPrior {
 /// atan2(f_x, √(f_y² + f_z²)) of the body axes), with the given heading and
 /// start position p_OU_N; then turned by the small rotation that takes N's down
 /// to the local plumb line g_N (the deflection of the vertical the gravity
-/// model holds), so that the levelled attitude is in N. The accelerometer bias b_a offsets the levelled
-/// attitude by exactly b/g: the horizontal tilt error is ψ_h = A·δb_a with
-/// A = (1/g)·[0 1 0; −1 0 0]·C_NU, so the covariance carries that correlation
-/// (plus the levelling's own noise, VRW/(g·√T)). Without it a zero-velocity
-/// update would seem to separate tilt from bias, which only a turn can.
-AlignmentPrior CoarseAlignment(const Eigen::Vector3d& mean_w_U, const Eigen::Vector3d& mean_f_U, double averaging_s, double heading_rad,
+/// model holds), so that the levelled attitude is in N. The accelerometer bias
+/// b_a offsets the levelled attitude by exactly b/g: the tilt error is
+/// ψ⊥ = [f_U×]·δb_a/|f|² (ψ in U, NavigationFilter), so the covariance carries
+/// that correlation (plus the levelling's own noise, VRW/(g·√T)); only a turn
+/// can separate tilt from bias.
+AlignmentPrior CoarseAlignment(const Eigen::Vector3d& mean_w_U, const Eigen::Vector3d& mean_f_U, double averaging_s,
+                               double heading_rad,
                                const Eigen::Vector3d& p_OU_N, const InitialUncertainty& u, const ImuNoiseFigures& imu,
                                const core::LocalGravity& gravity);
 

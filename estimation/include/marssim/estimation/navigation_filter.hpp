@@ -22,9 +22,16 @@ struct ImuNoiseFigures {
 
 /// The error state of a loosely coupled INS/aiding filter (Groves 2013, §14.2
 /// in a local tangent plane): δx = x_true − x_estimate for
-///   δp (0–2) and δv (3–5) in N, ψ (6–8) the attitude error in N with
-///   C_NU,true = exp([ψ×])·C_NU,estimate, δb_g (9–11) and δb_a (12–14) the IMU
-///   biases in U, and δb_h (15) the barometric altitude's bias [m].
+///   δp (0–2) and δv (3–5) in N, ψ (6–8) the attitude error in the IMU's own
+///   axes, C_NU,true = C_NU,estimate·exp([ψ×]), δb_g (9–11) and δb_a (12–14) the
+///   IMU biases in U, and δb_h (15) the barometric altitude's bias [m].
+/// The attitude error is taken in U, not N, so that it and the accelerometer
+/// bias meet through the measured specific force alone: at rest only the
+/// combination [f_U×]·ψ + δb_a is observable, whatever the attitude estimate.
+/// With ψ in N that combination turns with every correction of the estimate,
+/// and a filter sure of it by zero-velocity updates comes to believe it sees the
+/// tilt apart from the bias (the inconsistency of Huang, Mourikis & Roumeliotis
+/// 2010; right-invariant errors avoid it the same way, Barrau & Bonnabel 2017).
 class NavigationFilter {
  public:
   static constexpr int kStates = 16;
@@ -40,9 +47,10 @@ class NavigationFilter {
 
   /// One IMU interval, the raw increments in U: corrected by the estimated biases,
   /// integrated by the INS; the covariance follows the error dynamics
-  ///  δṗ = δv, δv̇ = G·δp − 2[ω_IN×]·δv − [f_N×]·ψ − C_NU·δb_a, ψ̇ = −[ω_IN×]·ψ − C_NU·δb_g
-  /// (Groves eq. 14.63 to 14.71 with N fixed to the planet; G = ∂g/∂p; f_N
-  /// low-passed over kForceSmoothing_s), discretised to second order in the interval.
+  ///  δṗ = δv, δv̇ = G·δp − 2[ω_IN×]·δv − C_NU·[f_U×]·ψ − C_NU·δb_a, ψ̇ = −[ω_IU×]·ψ − δb_g
+  /// (Groves eq. 14.63 to 14.71 with N fixed to the planet and the attitude error
+  /// in U; G = ∂g/∂p; f_U low-passed over kForceSmoothing_s), discretised to second
+  /// order in the interval.
   void Propagate(const ImuIncrement& raw);
 
   /// A measurement z = h(x) + noise given as its residual y = z − h(x̂), its
@@ -69,7 +77,7 @@ class NavigationFilter {
   Eigen::Vector3d b_g_ = Eigen::Vector3d::Zero(), b_a_ = Eigen::Vector3d::Zero();
   double b_h_ = 0.0;
   Eigen::Vector3d w_U_ = Eigen::Vector3d::Zero(), f_U_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d f_N_smoothed_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d f_U_smoothed_ = Eigen::Vector3d::Zero();
   bool has_f_ = false;
 };
 

@@ -83,6 +83,7 @@ struct Cli {
   BenchRaycastOptions bench;
   BenchPhysicsOptions bench_physics;
   BenchMappingOptions bench_mapping;
+  BenchNavigationOptions bench_navigation;
   ImuStaticOptions imu;
   std::string imu_errors = "on";
   std::string allan_file;
@@ -224,6 +225,10 @@ void AddBench(CLI::App& app, Cli& cli) {
   m->add_option("--scanner", cli.bench_mapping.scanner, "turret (a UGV's turret sweep), uav (a vertical UAV scan) or both")
       ->capture_default_str();
   m->callback([&] { BenchMapping(cli.bench_mapping); });
+  auto* n = b->add_subcommand("navigation", "The on-board INS and navigation filter's cost per simulated second of one vehicle");
+  n->add_option("--seconds", cli.bench_navigation.seconds, "Simulated seconds")->check(Bounded(1, 86400))->capture_default_str();
+  n->add_option("--imu-rate", cli.bench_navigation.imu_rate_hz, "IMU output rate [Hz]")->check(Bounded(10, 2460))->capture_default_str();
+  n->callback([&] { BenchNavigation(cli.bench_navigation); });
   auto* g = b->add_subcommand("render", "Off-screen frame times of a large DEM with Mesa's software renderer");
   auto* gdem = g->add_option("--dem", cli.bench_render.dem, "DEM file (default: a generated one)");
   g->add_option("--size", cli.bench_render.size, "Posts per side of the generated DEM")->excludes(gdem)->check(Bounded(64, 16384))->capture_default_str();

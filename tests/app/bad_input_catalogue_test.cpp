@@ -161,6 +161,8 @@ std::vector<BadInput> Catalogue() {
       {"BenchPhysicsSlowRate", {"bench", "physics", "--rate", "50"}, {}, "--rate"},
       {"BenchMappingUnknownScanner", {"bench", "mapping", "--scanner", "sideways"}, {}, "sideways"},
       {"BenchMappingZeroSeconds", {"bench", "mapping", "--seconds", "0"}, {}, "--seconds"},
+      {"BenchNavigationZeroSeconds", {"bench", "navigation", "--seconds", "0"}, {}, "--seconds"},
+      {"BenchNavigationImuRateTooHigh", {"bench", "navigation", "--imu-rate", "5000"}, {}, "--imu-rate"},
       {"BenchRenderBadFrame", {"bench", "render", "--frame", "0x0"}, {}, "0x0"},
       {"RenderZeroEvery", {"render", "{D}/s.yaml", "--out", "{D}/out", "--every", "0"}, {{"s.yaml", kGoodScene}}, "--every: '0'"},
       {"RenderBadSize", {"render", "{D}/s.yaml", "--out", "{D}/out", "--size", "10x"}, {{"s.yaml", kGoodScene}}, "10x"},

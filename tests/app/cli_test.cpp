@@ -363,4 +363,16 @@ TEST(Cli, PresetsListsEveryPresetTheSceneLoaderAccepts) {
   }
 }
 
+// The navigation benchmark runs the filter for the seconds asked, with its aids
+// at 10 Hz, and reports a finite cost.
+TEST(Cli, BenchNavigationCountsItsIntervalsAndUpdates) {
+  const auto r = RunMarssim({"bench", "navigation", "--seconds", "10"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out.substr(r.out.rfind('{')));
+  EXPECT_EQ(j["imu_intervals"].get<int>(), 2000);
+  EXPECT_EQ(j["updates"].get<int>(), 2 * 100);
+  EXPECT_GT(j["percent_of_one_core"].get<double>(), 0.0);
+  EXPECT_LT(j["percent_of_one_core"].get<double>(), 100.0);
+}
+
 }  // namespace marssim::app

@@ -52,6 +52,14 @@ struct BenchPhysicsOptions {
 /// `marssim bench physics`: 4 UGVs and 2 UAVs on Mars terrain, no sensors; prints the real-time factor.
 void BenchPhysics(const BenchPhysicsOptions& options);
 
+struct BenchNavigationOptions {
+  double seconds = 600.0;      // simulated, of one vehicle
+  double imu_rate_hz = 200.0;
+};
+/// `marssim bench navigation`: the on-board INS and navigation filter's cost per
+/// simulated second of one vehicle (IMU intervals, and a UGV's aids at 10 Hz).
+void BenchNavigation(const BenchNavigationOptions& options);
+
 struct BenchMappingOptions {
   double seconds = 10.0;         // of recorded scans per scanner
   std::string scanner = "both";  // turret, uav or both

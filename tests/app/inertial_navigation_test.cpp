@@ -5,10 +5,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "course_200m.hpp"
 #include "inertial_sensors.hpp"
 #include "marssim/core/rotation.hpp"
 #include "marssim/estimation/strapdown_ins.hpp"
-#include "marssim/terrain/procedural.hpp"
 #include "marssim/vehicles/fleet.hpp"
 
 namespace marssim::app {
@@ -72,22 +72,13 @@ TEST(InertialNavigation, AtRestOnMarsForTenMinutesTheInsStaysWithinAMillimetreAn
 // The physics issue's 200 m course (a 50 m square on cratered, rocky Mars
 // terrain, driven by truth): the INS alone ends within 0.2 % of the distance.
 TEST(InertialNavigation, OnThe200mCourseIdealDeadReckoningEndsWithinTwoTenthsOfAPercentOfTheDistance) {
-  terrain::TerrainGeneration c;
-  c.size_x_m = c.size_y_m = 80.0;
-  c.resolution_m = 0.2;
-  c.detail.seed = 5;
-  c.detail.crater_density_per_km2 = 400;
-  c.detail.rock_area_fraction = 0.02;
-  c.detail.roughness_rms_m = 0.03;
-  const terrain::HeightGrid grid = terrain::GenerateTerrain(c);
+  const terrain::HeightGrid grid = testing::CourseTerrain();
   const core::MapFrame frame(Eigen::Vector3d(grid.east_m(grid.width() / 2), grid.north_m(grid.height() / 2), 0.0));
   vehicles::PhysicsWorld world(grid, frame, core::Mars());
   vehicles::VehicleSpec s;
   s.name = "ugv";
   s.params = vehicles::UgvParams{};
-  s.mission = {vehicles::MissionWaypoint{Eigen::Vector2d(-25, -25)}, vehicles::MissionWaypoint{Eigen::Vector2d(-25, 25), 0.5},
-               vehicles::MissionWaypoint{Eigen::Vector2d(25, 25), 0.5}, vehicles::MissionWaypoint{Eigen::Vector2d(25, -25), 0.5},
-               vehicles::MissionWaypoint{Eigen::Vector2d(-25, -25), 0.5}};
+  s.mission = testing::CourseMission();
   const auto runs = vehicles::SimulateMissions(world, {s}, 480.0, 500.0);
   ASSERT_TRUE(runs[0].faults.empty()) << runs[0].faults[0].what;
   const std::vector<vehicles::Waypoint>& truth = runs[0].truth;

@@ -9,7 +9,7 @@
 #include "marssim/core/atmosphere.hpp"
 #include "marssim/core/error.hpp"
 #include "marssim/core/rotation.hpp"
-#include "marssim/terrain/procedural.hpp"
+#include "course_200m.hpp"
 
 namespace marssim::vehicles {
 namespace {
@@ -180,19 +180,9 @@ TEST(Ugv, SkidSteerTurnsWithTheSpeedDifference) {
 }
 
 TEST(Ugv, DrivesA200mCourseOnMarsTerrainWithin30cmCrossTrackRms) {
-  terrain::TerrainGeneration c;
-  c.size_x_m = c.size_y_m = 80.0;
-  c.resolution_m = 0.2;
-  c.detail.seed = 5;
-  c.detail.crater_density_per_km2 = 400;
-  c.detail.rock_area_fraction = 0.02;
-  c.detail.roughness_rms_m = 0.03;
-  Scene scene(terrain::GenerateTerrain(c), core::Mars());
+  Scene scene(testing::CourseTerrain(), core::Mars());
   VehicleSpec s = ParkedUgv(0.0);
-  // A 50 m square, driven once around from its south-west corner: 200 m.
-  s.mission = {MissionWaypoint{Eigen::Vector2d(-25, -25)}, MissionWaypoint{Eigen::Vector2d(-25, 25), 0.5},
-               MissionWaypoint{Eigen::Vector2d(25, 25), 0.5}, MissionWaypoint{Eigen::Vector2d(25, -25), 0.5},
-               MissionWaypoint{Eigen::Vector2d(-25, -25), 0.5}};
+  s.mission = testing::CourseMission();
   const auto runs = SimulateMissions(scene.world, {s}, 480.0, 500.0);
   ASSERT_TRUE(runs[0].faults.empty()) << runs[0].faults[0].what;
   std::printf("course: cross-track RMS %.3f m, max %.3f m, energy %.0f J, complete %d\n", runs[0].figures.cross_track_rms_m,

@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <functional>
 
-#include "marssim/core/random.hpp"
 #include "marssim/core/rotation.hpp"
 #include "marssim/estimation/alignment.hpp"
 #include "marssim/estimation/navigation_aids.hpp"
@@ -18,39 +17,11 @@
 namespace marssim::estimation {
 namespace {
 
+using testing::Adis16488;
 using testing::IdealIncrement;
 using testing::Motion;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-/// ADIS16488 datasheet figures (Rev. G): ARW 0.26 °/√h, VRW 0.029 m/s/√h, in-run
-/// bias 5.1 °/h and 0.1 mg, bias repeatability ±0.2 °/s and ±16 mg (taken as 1σ).
-ImuNoiseFigures Adis16488() {
-  ImuNoiseFigures f;
-  f.gyro_noise_density = 0.26 * kDeg / 60.0;
-  f.accel_noise_density = 0.029 / 60.0;
-  f.gyro_bias_instability = 5.1 * kDeg / 3600.0;
-  f.accel_bias_instability = 0.1e-3 * 9.80665;
-  f.gyro_turn_on_bias = 0.2 * kDeg;
-  f.accel_turn_on_bias = 16e-3 * 9.80665;
-  return f;
-}
-
-/// A simulated IMU of those figures: constant turn-on biases drawn once, white noise.
-struct NoisyImu {
-  ImuNoiseFigures f;
-  core::RandomStream rng;
-  Eigen::Vector3d b_g, b_a;
-  NoisyImu(const ImuNoiseFigures& figures, std::uint64_t seed) : f(figures), rng(seed) {
-    for (int i = 0; i < 3; ++i) b_g[i] = f.gyro_turn_on_bias * rng.Normal();
-    for (int i = 0; i < 3; ++i) b_a[i] = f.accel_turn_on_bias * rng.Normal();
-  }
-  ImuIncrement Corrupt(ImuIncrement in) {
-    const double tau = in.dt_s;
-    for (int i = 0; i < 3; ++i) in.dtheta_rad[i] += b_g[i] * tau + f.gyro_noise_density * std::sqrt(tau) * rng.Normal();
-    for (int i = 0; i < 3; ++i) in.dv_mps[i] += b_a[i] * tau + f.accel_noise_density * std::sqrt(tau) * rng.Normal();
-    return in;
-  }
-};
+using testing::NoisyImu;
+using testing::kDeg;
 
 /// Attitude error ψ (C_true = C_estimate·exp(ψ)) as a rotation vector in U.
 Eigen::Vector3d AttitudeError(const Eigen::Matrix3d& R_true, const Eigen::Quaterniond& q_est) {

@@ -1,0 +1,75 @@
+#pragma once
+// One vehicle's on-board navigation: fed only comm messages through the
+// message-sink seam, it aligns on the ground, then runs the INS and its filter
+// with the aids the vehicle has. It never sees the simulator's truth.
+#include <Eigen/Geometry>
+
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include "marssim/comm/message_sink.hpp"
+#include "marssim/core/planet.hpp"
+#include "marssim/estimation/alignment.hpp"
+#include "marssim/estimation/delayed_fusion.hpp"
+#include "marssim/estimation/navigation_aids.hpp"
+
+namespace marssim::estimation {
+
+/// What a vehicle's navigation knows of itself and of where it starts: its
+/// hardware description and datasheet figures, and the landing site's pose.
+struct StackConfig {
+  const core::Planet* planet = nullptr;    // its gravity and rotation, its pressure–altitude law
+  double latitude_rad = 0.0;               // of the scene origin O
+  double origin_elevation_m = 0.0;         // of O above the datum
+  ImuNoiseFigures imu;
+  ImuMounting mounting;
+  double imu_period_s = 0.0;               // the IMU's nominal output interval
+  Eigen::Vector3d start_p_OB_N = Eigen::Vector3d::Zero();  // the body origin's known start
+  double start_heading_rad = 0.0;          // from north toward east
+  InitialUncertainty uncertainty;
+  double alignment_s = 10.0;               // standing still at the start; the first second levels
+  bool ground_vehicle = true;              // non-holonomic constraints once aligned
+  double nhc_sigma_mps = 0.05;             // what skid and bounce leave of "no sideways, no vertical"
+  double baro_sigma_m = 0.0;               // one reading's altitude noise; 0: no barometer
+  double baro_bias_walk = 0.0;             // [m/√s]
+  core::Time max_delay = core::FromSeconds(10.0);  // how late an aid may arrive
+  void Validate() const;                   // core::InputError naming the field
+};
+
+/// The navigation solution at one IMU stamp: the body pose and velocity the
+/// vehicle believes, in N, with the covariance of [δp, δv, ψ] (ψ in the IMU's axes).
+struct NavigationSolution {
+  core::Time stamp = 0;
+  Eigen::Isometry3d X_NB = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d v_NB_N = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Zero();
+  bool aligned = false;  // false while it stands still aligning
+};
+
+class OnboardStack : public comm::MessageSink {
+ public:
+  using SolutionSink = std::function<void(const NavigationSolution&)>;
+  /// `on_solution` hears the solution after every IMU sample.
+  OnboardStack(const StackConfig& config, SolutionSink on_solution);
+  ~OnboardStack() override;
+  void Consume(const comm::Delivery& delivery) override;
+  /// The filter once the first second has levelled it (null before).
+  const NavigationFilter* filter() const;
+
+ private:
+  void OnImu(const comm::ImuSample& m);
+  void OnBaro(const comm::BaroSample& m);
+  void Emit(core::Time stamp);
+
+  StackConfig config_;
+  core::LocalGravity gravity_;
+  SolutionSink on_solution_;
+  std::unique_ptr<DelayedFusion> fusion_;
+  core::Time first_stamp_ = 0;
+  int samples_ = 0;
+  Eigen::Vector3d gyro_sum_ = Eigen::Vector3d::Zero(), force_sum_ = Eigen::Vector3d::Zero();
+  int window_samples_ = 0;
+};
+
+}  // namespace marssim::estimation

@@ -1,0 +1,114 @@
+// The on-board stack fed only messages: a still vehicle aligns, then holds its
+// pose with what aids it; a bad configuration is refused naming the field.
+#include "marssim/estimation/onboard_stack.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "marssim/core/atmosphere.hpp"
+#include "marssim/core/error.hpp"
+#include "marssim/core/rotation.hpp"
+#include "synthetic_motion.hpp"
+
+namespace marssim::estimation {
+namespace {
+
+using testing::Adis16488;
+using testing::IdealIncrement;
+using testing::kDeg;
+using testing::Motion;
+using testing::NoisyImu;
+
+StackConfig StillUavConfig() {
+  StackConfig c;
+  c.planet = &core::Mars();
+  c.latitude_rad = 0.3;
+  c.origin_elevation_m = -2000.0;
+  c.imu = Adis16488();
+  c.imu_period_s = 0.005;
+  c.mounting.X_BU.linear() = core::RotZ(90 * kDeg);  // the case turned a quarter on the body
+  c.mounting.X_BU.translation() = Eigen::Vector3d(0.1, 0.0, -0.05);
+  c.start_p_OB_N = Eigen::Vector3d(4.0, -3.0, -10.0);
+  c.start_heading_rad = 30 * kDeg;
+  c.uncertainty.heading_rad = 1 * kDeg;
+  c.ground_vehicle = false;
+  c.baro_sigma_m = 0.3;
+  c.baro_bias_walk = 0.001;
+  return c;
+}
+
+/// Feeds `seconds` of a still body at `config`'s start (heading and position as
+/// given) as IMU samples at 200 Hz and barometer readings at 10 Hz; returns every solution.
+std::vector<NavigationSolution> FeedStill(const StackConfig& config, double seconds, std::uint64_t seed) {
+  const core::LocalGravity gravity(*config.planet, config.latitude_rad, config.origin_elevation_m);
+  const Eigen::Matrix3d R_NB = core::RotationFromYawPitchRoll(config.start_heading_rad, 0.01, -0.02);
+  const Eigen::Matrix3d R_NU = R_NB * config.mounting.X_BU.linear();
+  const Eigen::Vector3d p_U = config.start_p_OB_N + R_NB * config.mounting.X_BU.translation();
+  const Motion still{[&](double) { return R_NU; }, [&](double) { return p_U; }};
+  const ImuIncrement ideal = IdealIncrement(still, gravity, 0.0, config.imu_period_s, 1);
+  NoisyImu imu(config.imu, seed);
+  core::RandomStream baro_noise(seed + 7);
+  std::vector<NavigationSolution> out;
+  OnboardStack stack(config, [&](const NavigationSolution& s) { out.push_back(s); });
+  const int samples = static_cast<int>(seconds * 200);
+  for (int k = 1; k <= samples; ++k) {
+    const ImuIncrement raw = imu.Corrupt(ideal);
+    const comm::Message imu_message =
+        comm::ImuSample{core::FromSeconds(0.005 * k), raw.dtheta_rad / 0.005, raw.dv_mps / 0.005};
+    stack.Consume({comm::kImuSource, std::nullopt, imu_message});
+    if (k % 20 == 0) {
+      const double h = config.origin_elevation_m - config.start_p_OB_N.z() + 0.3 * baro_noise.Normal();
+      const comm::Message baro = comm::BaroSample{core::FromSeconds(0.005 * k), core::Atmosphere(*config.planet, h).pressure_pa};
+      stack.Consume({comm::kBarometerSource, std::nullopt, baro});
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+// A UAV standing on its feet, then hovering still for 5 min with nothing but its
+// barometer: the vertical stays within a metre, the heading and position are
+// the scene's, and the horizontal error, growing as free inertial navigation
+// does, stays inside the filter's 3σ.
+TEST(OnboardStack, AStillUavAlignsAndHoldsItsHeightWithTheBarometer) {
+  const StackConfig config = StillUavConfig();
+  for (std::uint64_t seed : {31u, 32u}) {
+    const std::vector<NavigationSolution> sol = FeedStill(config, 310.0, seed);
+    ASSERT_EQ(sol.size(), 310u * 200u - 199u) << "one solution per IMU sample from the levelled second on";
+    EXPECT_FALSE(sol.front().aligned);
+    EXPECT_TRUE(sol.back().aligned);
+    EXPECT_NEAR(core::YawPitchRollFromRotation(sol.front().X_NB.linear()).x(), config.start_heading_rad, 1e-9);
+    EXPECT_LT((sol.front().X_NB.translation() - config.start_p_OB_N).norm(), 1e-9);
+    const NavigationSolution& end = sol.back();
+    const Eigen::Vector3d e = end.X_NB.translation() - config.start_p_OB_N;
+    const double sigma_h = std::sqrt(end.covariance(0, 0) + end.covariance(1, 1));
+    std::printf("seed %llu, 5 min: vertical %.3f m (1σ %.3f), horizontal %.2f m (1σ %.2f)\n",
+                static_cast<unsigned long long>(seed), e.z(), std::sqrt(end.covariance(2, 2)), e.head<2>().norm(), sigma_h);
+    EXPECT_LT(std::abs(e.z()), 1.0) << seed;
+    EXPECT_LT(e.head<2>().norm(), 3 * sigma_h) << seed;
+    EXPECT_GT(sigma_h, 1.0) << "unaided, the horizontal uncertainty must grow";
+  }
+}
+
+TEST(OnboardStack, RefusesAConfigurationItCannotRunNamingTheField) {
+  StackConfig c = StillUavConfig();
+  c.uncertainty.heading_rad = -1.0;
+  EXPECT_THROW(OnboardStack(c, nullptr), core::InputError);
+  c = StillUavConfig();
+  c.alignment_s = 0.5;
+  try {
+    OnboardStack stack(c, nullptr);
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("alignment_s"), std::string::npos) << e.what();
+  }
+  c = StillUavConfig();
+  c.uncertainty.position_m.x() = std::nan("");
+  EXPECT_THROW(OnboardStack(c, nullptr), core::InputError);
+}
+
+}  // namespace marssim::estimation

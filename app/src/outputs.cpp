@@ -18,8 +18,8 @@ OutputFile CreateOutputFile(const std::string& path) {
   return f;
 }
 
-const char* const kRunOutputs[] = {"summary.json", "summary.json.partial", "clouds", "maps", "trajectories",
-                                    "truth", "states", "sensors", "frames", nullptr};
+const char* const kRunOutputs[] = {"summary.json", "summary.json.partial", "clouds", "maps", "trajectories", "truth",
+                                    "states", "sensors", "frames", "records", nullptr};
 
 void PrepareRunFolder(const std::string& out, bool force) {
   namespace fs = std::filesystem;

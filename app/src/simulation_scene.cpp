@@ -57,6 +57,8 @@ std::vector<Eigen::Vector3d> RoutePointsW(const World& w, std::size_t v) {
       const double leg_s = (at - from).norm() / m.speed_mps;
       if (t_s + leg_s > w.config.duration_s) at = from + (w.config.duration_s - t_s) / leg_s * (at - from);
       t_s += leg_s + m.hold_s;
+    } else {
+      t_s += m.hold_s;  // a wait at the start
     }
     add(at, m.agl_m);
   }

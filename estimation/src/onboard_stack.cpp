@@ -1,5 +1,6 @@
 #include "marssim/estimation/onboard_stack.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -10,6 +11,11 @@ namespace marssim::estimation {
 namespace {
 
 constexpr double kLevellingS = 1.0;   // the coarse levelling's window
+// A window is still when its readings spread less than this (1σ per sample):
+// far above the datasheet noise (7 mm/s², 0.06 °/s per ADIS16488 sample at
+// 200 Hz), far below a vehicle settling on its wheels or feet.
+constexpr double kStillForceSpreadMps2 = 0.05;
+constexpr double kStillRateSpreadRadps = 0.01;
 constexpr double kAidPeriodS = 0.1;   // ZUPT and ZARU while aligning, NHC after
 // A vehicle standing on its wheels or feet: what still moves (servo jitter, wind
 // on the mast) in velocity.
@@ -60,7 +66,20 @@ void OnboardStack::OnImu(const comm::ImuSample& m) {
   ++window_samples_;
   const double since_start = core::ToSeconds(m.stamp - first_stamp_) + tau;
   if (!fusion_) {
-    if (since_start + 0.5 * tau < kLevellingS) return;
+    gyro_sum2_ += m.gyro_radps.squaredNorm();
+    force_sum2_ += m.accel_mps2.squaredNorm();
+    if (window_samples_ * tau + 0.5 * tau < kLevellingS) return;
+    // Level only on a still window (a vehicle settles first); else try the next.
+    const double n = window_samples_;
+    const double force_spread = std::sqrt(std::max(0.0, force_sum2_ / n - (force_sum_ / n).squaredNorm()) / 3.0);
+    const double rate_spread = std::sqrt(std::max(0.0, gyro_sum2_ / n - (gyro_sum_ / n).squaredNorm()) / 3.0);
+    gyro_sum2_ = force_sum2_ = 0.0;
+    if (force_spread > kStillForceSpreadMps2 || rate_spread > kStillRateSpreadRadps) {
+      gyro_sum_.setZero();
+      force_sum_.setZero();
+      window_samples_ = 0;
+      return;
+    }
     // The levelled start: the body origin where the scene says, the IMU case on it.
     const Eigen::Vector3d mean_w = gyro_sum_ / window_samples_, mean_f = force_sum_ / window_samples_;
     const Eigen::Matrix3d& R_BU = config_.mounting.X_BU.linear();

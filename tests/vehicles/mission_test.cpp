@@ -62,6 +62,21 @@ TEST(MissionProgress, AHoldStopsTheVehicleForItsDuration) {
   EXPECT_EQ(p.leg(), 1u);
 }
 
+// A hold on the first waypoint is a wait at the start: the first leg follows it.
+TEST(MissionProgress, AHoldOnTheFirstWaypointWaitsAtTheStart) {
+  Ground g;
+  VehicleSpec spec = EastThenNorth();
+  spec.mission.front().hold_s = 0.05;
+  MissionProgress p(g.surface, spec);
+  EXPECT_TRUE(p.holding());
+  double s;
+  int held = 0;
+  while (p.Advance(Eigen::Vector3d(0, 0, 0), 0.01, 0.15, &s) == 0.0 && held < 100) ++held;
+  EXPECT_EQ(held, 5);
+  EXPECT_EQ(p.leg(), 0u);  // then the first leg at its speed
+  EXPECT_DOUBLE_EQ(p.Advance(Eigen::Vector3d(1, 0, 0), 0.01, 0.15, &s), 0.5);
+}
+
 TEST(MissionProgress, CrossTrackIsTheDistanceOfTheGivenPositionsFromThePath) {
   Ground g;
   MissionProgress p(g.surface, EastThenNorth());

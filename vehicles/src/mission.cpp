@@ -78,7 +78,13 @@ Path MissionPath(const TerrainSurface& ground, const VehicleSpec& v) {
 }
 
 MissionProgress::MissionProgress(const TerrainSurface& ground, const VehicleSpec& spec)
-    : mission_(spec.mission), path_(MissionPath(ground, spec)), flying_(!spec.is_ugv()) {}
+    : mission_(spec.mission), path_(MissionPath(ground, spec)), flying_(!spec.is_ugv()) {
+  // The first waypoint's hold is a wait at the start (an INS aligning, say).
+  if (!mission_.empty() && mission_.front().hold_s > 0.0) {
+    hold_left_s_ = mission_.front().hold_s;
+    holding_at_start_ = true;
+  }
+}
 
 double MissionProgress::Advance(const Eigen::Vector3d& q, double dt, double arrive_m, double* s) {
   if (path_.segments() == 0 || mission_.size() < 2) {
@@ -88,7 +94,8 @@ double MissionProgress::Advance(const Eigen::Vector3d& q, double dt, double arri
   }
   if (hold_left_s_ >= 0.0) {
     hold_left_s_ -= dt;
-    if (hold_left_s_ < 0.0) ++leg_;
+    if (hold_left_s_ < 0.0 && !holding_at_start_) ++leg_;
+    if (hold_left_s_ < 0.0) holding_at_start_ = false;
     *s = 1.0;
     return 0.0;
   }

@@ -28,7 +28,7 @@ struct StackConfig {
   Eigen::Vector3d start_p_OB_N = Eigen::Vector3d::Zero();  // the body origin's known start
   double start_heading_rad = 0.0;          // from north toward east
   InitialUncertainty uncertainty;
-  double alignment_s = 10.0;               // standing still at the start; the first second levels
+  double alignment_s = 10.0;               // standing still at the start; its first still second levels
   bool ground_vehicle = true;              // non-holonomic constraints once aligned
   double nhc_sigma_mps = 0.05;             // what skid and bounce leave of "no sideways, no vertical"
   double baro_sigma_m = 0.0;               // one reading's altitude noise; 0: no barometer
@@ -50,7 +50,7 @@ struct NavigationSolution {
 class OnboardStack : public comm::MessageSink {
  public:
   using SolutionSink = std::function<void(const NavigationSolution&)>;
-  /// `on_solution` hears the solution after every IMU sample.
+  /// `on_solution` hears the solution after every IMU sample from the levelling on.
   OnboardStack(const StackConfig& config, SolutionSink on_solution);
   ~OnboardStack() override;
   void Consume(const comm::Delivery& delivery) override;
@@ -69,6 +69,7 @@ class OnboardStack : public comm::MessageSink {
   core::Time first_stamp_ = 0;
   int samples_ = 0;
   Eigen::Vector3d gyro_sum_ = Eigen::Vector3d::Zero(), force_sum_ = Eigen::Vector3d::Zero();
+  double gyro_sum2_ = 0.0, force_sum2_ = 0.0;  // of the levelling window, for its stillness
   int window_samples_ = 0;
 };
 

@@ -83,6 +83,7 @@ class MissionProgress {
   bool flying_;
   std::size_t leg_ = 0;
   double hold_left_s_ = -1.0;  // < 0: not holding
+  bool holding_at_start_ = false;  // the hold is the first waypoint's: no leg is done when it ends
   double xte_sum2_ = 0.0, xte_max_ = 0.0;
   std::size_t xte_n_ = 0;
   bool done_ = false;

@@ -80,18 +80,22 @@ void OnboardStack::OnImu(const comm::ImuSample& m) {
       window_samples_ = 0;
       return;
     }
-    // The levelled start: the body origin where the scene says, the IMU case on it.
+    // The levelled start: the body origin where the scene says, heading as it
+    // says. CoarseAlignment levels U at a heading of its own; turning that about
+    // N's vertical gives the body the scene's heading, and the planet's rotation
+    // seen at the turned attitude gives the gyro biases.
     const Eigen::Vector3d mean_w = gyro_sum_ / window_samples_, mean_f = force_sum_ / window_samples_;
     const Eigen::Matrix3d& R_BU = config_.mounting.X_BU.linear();
     AlignmentPrior prior = CoarseAlignment(mean_w, mean_f, window_samples_ * tau, 0.0, Eigen::Vector3d::Zero(),
                                            config_.uncertainty, config_.imu, gravity_);
-    // CoarseAlignment levels U; the heading the scene gives is the body's.
-    const Eigen::Matrix3d C_NU = prior.state.q_NU.toRotationMatrix();
-    const Eigen::Matrix3d C_NB = C_NU * R_BU.transpose();
-    const double body_heading = std::atan2(C_NB(1, 0), C_NB(0, 0));
-    const Eigen::Matrix3d turn = Eigen::AngleAxisd(config_.start_heading_rad - body_heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    prior.state.q_NU = Eigen::Quaterniond(turn * C_NU);
-    prior.state.p_OU_N = config_.start_p_OB_N + (turn * C_NB) * config_.mounting.X_BU.translation();
+    const Eigen::Matrix3d C_NB0 = prior.state.q_NU.toRotationMatrix() * R_BU.transpose();
+    const Eigen::Matrix3d turn =
+        Eigen::AngleAxisd(config_.start_heading_rad - std::atan2(C_NB0(1, 0), C_NB0(0, 0)), Eigen::Vector3d::UnitZ())
+            .toRotationMatrix();
+    const Eigen::Matrix3d C_NU = turn * prior.state.q_NU.toRotationMatrix();
+    prior.state.q_NU = Eigen::Quaterniond(C_NU);
+    prior.state.p_OU_N = config_.start_p_OB_N + C_NU * R_BU.transpose() * config_.mounting.X_BU.translation();
+    prior.gyro_bias = mean_w - C_NU.transpose() * gravity_.w_IN_N();
     NavigationFilter filter(gravity_, config_.imu, prior.state, prior.covariance, config_.baro_bias_walk, prior.gyro_bias);
     fusion_ = std::make_unique<DelayedFusion>(filter, config_.max_delay);
     gyro_sum_.setZero();

@@ -6,7 +6,6 @@
 
 #include <functional>
 #include <memory>
-#include <optional>
 
 #include "marssim/comm/message_sink.hpp"
 #include "marssim/core/planet.hpp"
@@ -54,7 +53,7 @@ class OnboardStack : public comm::MessageSink {
   OnboardStack(const StackConfig& config, SolutionSink on_solution);
   ~OnboardStack() override;
   void Consume(const comm::Delivery& delivery) override;
-  /// The filter once the first second has levelled it (null before).
+  /// The filter once a still second has levelled it (null before).
   const NavigationFilter* filter() const;
 
  private:

@@ -41,15 +41,19 @@ StackConfig StillUavConfig() {
 }
 
 /// Feeds `seconds` of a still body at `config`'s start (heading and position as
-/// given) as IMU samples at 200 Hz and barometer readings at 10 Hz; returns every solution.
-std::vector<NavigationSolution> FeedStill(const StackConfig& config, double seconds, std::uint64_t seed) {
+/// given) as IMU samples at 200 Hz and barometer readings at 10 Hz; returns every
+/// solution. The IMU has `config`'s figures unless `simulated` gives others;
+/// `levelled_gyro_bias_error` (optional) gets the stack's gyro-bias error as it levels.
+std::vector<NavigationSolution> FeedStill(const StackConfig& config, double seconds, std::uint64_t seed,
+                                          const ImuNoiseFigures* simulated = nullptr,
+                                          Eigen::Vector3d* levelled_gyro_bias_error = nullptr) {
   const core::LocalGravity gravity(*config.planet, config.latitude_rad, config.origin_elevation_m);
   const Eigen::Matrix3d R_NB = core::RotationFromYawPitchRoll(config.start_heading_rad, 0.01, -0.02);
   const Eigen::Matrix3d R_NU = R_NB * config.mounting.X_BU.linear();
   const Eigen::Vector3d p_U = config.start_p_OB_N + R_NB * config.mounting.X_BU.translation();
   const Motion still{[&](double) { return R_NU; }, [&](double) { return p_U; }};
   const ImuIncrement ideal = IdealIncrement(still, gravity, 0.0, config.imu_period_s, 1);
-  NoisyImu imu(config.imu, seed);
+  NoisyImu imu(simulated ? *simulated : config.imu, seed);
   core::RandomStream baro_noise(seed + 7);
   std::vector<NavigationSolution> out;
   OnboardStack stack(config, [&](const NavigationSolution& s) { out.push_back(s); });
@@ -59,6 +63,7 @@ std::vector<NavigationSolution> FeedStill(const StackConfig& config, double seco
     const comm::Message imu_message =
         comm::ImuSample{core::FromSeconds(0.005 * k), raw.dtheta_rad / 0.005, raw.dv_mps / 0.005};
     stack.Consume({comm::kImuSource, std::nullopt, imu_message});
+    if (levelled_gyro_bias_error && stack.filter() && out.size() == 1) *levelled_gyro_bias_error = stack.filter()->gyro_bias() - imu.b_g;
     if (k % 20 == 0) {
       const double h = config.origin_elevation_m - config.start_p_OB_N.z() + 0.3 * baro_noise.Normal();
       const comm::Message baro = comm::BaroSample{core::FromSeconds(0.005 * k), core::Atmosphere(*config.planet, h).pressure_pa};
@@ -91,6 +96,24 @@ TEST(OnboardStack, AStillUavAlignsAndHoldsItsHeightWithTheBarometer) {
     EXPECT_LT(std::abs(e.z()), 1.0) << seed;
     EXPECT_LT(e.head<2>().norm(), 3 * sigma_h) << seed;
     EXPECT_GT(sigma_h, 1.0) << "unaided, the horizontal uncertainty must grow";
+  }
+}
+
+// The levelling takes the gyro biases as the mean rate less the planet's rotation
+// seen at the start attitude, heading included. With a quiet IMU (its noise a
+// thousandth of the datasheet's) all that is left is the planet's rotation seen
+// through the tilt the accelerometer bias leaves, b/g·ω_IE ≈ 3e-6 rad/s, whatever
+// the heading; at a wrong heading it would be 2·ω_IE·sin(Δψ/2), 8.6e-5 rad/s at 75°.
+TEST(OnboardStack, TheLevelledGyroBiasesSeeThePlanetTurnAtTheScenesHeading) {
+  for (const double heading_deg : {0.0, 120.0, -75.0}) {
+    StackConfig config = StillUavConfig();
+    config.start_heading_rad = heading_deg * kDeg;
+    ImuNoiseFigures quiet = config.imu;
+    quiet.gyro_noise_density *= 1e-3;
+    quiet.accel_noise_density *= 1e-3;
+    Eigen::Vector3d error = Eigen::Vector3d::Constant(1.0);
+    FeedStill(config, 1.5, 41, &quiet, &error);
+    EXPECT_LT(error.cwiseAbs().maxCoeff(), 1e-5) << heading_deg << "°: " << error.transpose();
   }
 }
 

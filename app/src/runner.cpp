@@ -24,6 +24,7 @@
 #include "reference_products.hpp"
 #include "scans.hpp"
 #include "sensor_recorder.hpp"
+#include "wheel_encoder_sampler.hpp"
 #include "summary.hpp"
 #include "vehicle_motion.hpp"
 
@@ -110,12 +111,18 @@ struct Simulation::State {
     for (std::size_t v = 0; v < world.vehicles.size(); ++v) {
       clocks.emplace_back(world.vehicles[v].clock);
       inertial.emplace_back(world, v);
+      if (world.vehicles[v].wheel_encoders) {
+        encoders.emplace_back(std::in_place, *world.vehicles[v].wheel_encoders, core::FromSeconds(world.config.duration_s));
+      } else {
+        encoders.emplace_back();
+      }
     }
   }
   const World& w;
   VehicleMotion motion;
   std::vector<sensors::ReadoutClock> clocks;  // per vehicle
   std::vector<InertialSensors> inertial;      // per vehicle
+  std::vector<std::optional<WheelEncoderSampler>> encoders;  // per vehicle
   std::vector<std::unique_ptr<VehicleOutbox>> outboxes;  // per vehicle, with an output folder
   fs::path out;
   std::vector<ScanJob> jobs;
@@ -177,7 +184,8 @@ void Simulation::State::ReleaseMessages() {
   constexpr Time kNever = std::numeric_limits<Time>::max();
   const Time scans_until = next_job < jobs.size() ? jobs[next_job].t_first : kNever;
   for (std::size_t v = 0; v < outboxes.size(); ++v) {
-    const Time until = std::min(scans_until, inertial[v].emitted_until());
+    Time until = std::min(scans_until, inertial[v].emitted_until());
+    if (encoders[v]) until = std::min(until, encoders[v]->emitted_until());
     outboxes[v]->Release(until == kNever ? kNever : clocks[v].Stamp(until));
   }
 }
@@ -189,6 +197,7 @@ void Simulation::State::StepTo(Time t) {
   const bool complete = t >= core::FromSeconds(w.config.duration_s);
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
     inertial[v].EmitUntil(motion.truth(v), complete, t, clocks[v], *outboxes[v]);
+    if (encoders[v]) encoders[v]->EmitUntil(motion.wheel_angles(v), complete, t, clocks[v], *outboxes[v]);
   }
   timer.Lap("inertial sensors");
 }

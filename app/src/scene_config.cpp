@@ -193,6 +193,18 @@ BarometerSceneConfig LoadBarometer(const YamlReader& r) {
   return c;
 }
 
+sensors::WheelEncoderConfig LoadWheelEncoders(const YamlReader& r) {
+  using sensors::WheelEncoderConfig;
+  WheelEncoderConfig c;
+  const core::Interval counts = WheelEncoderConfig::kCountsPerRevolution;
+  c.counts_per_revolution = static_cast<std::int32_t>(r.Integer("counts_per_revolution", c.counts_per_revolution,
+                                                                static_cast<std::int64_t>(counts.min),
+                                                                static_cast<std::int64_t>(counts.max)));
+  c.rate_hz = r.Real("rate_hz", c.rate_hz, WheelEncoderConfig::kRateHz);
+  r.Finish();
+  return c;
+}
+
 ClockSceneConfig LoadClock(const YamlReader& r) {
   ClockSceneConfig c;
   c.offset_s = r.Real("offset_s", 0.0, -1e6, 1e6);
@@ -272,6 +284,11 @@ VehicleConfig LoadVehicle(const YamlReader& r) {
   if (r.Has("imu")) v.imu = LoadImu(r.Map("imu"));
   if (r.Has("barometer")) v.barometer = LoadBarometer(r.Map("barometer"));
   if (r.Has("clock")) v.clock = LoadClock(r.Map("clock"));
+  if (r.Has("wheel_encoders")) {
+    v.wheel_encoders = LoadWheelEncoders(r.Map("wheel_encoders"));
+    if (v.kind != "ugv") r.Fail("wheel_encoders", "a UGV: a " + v.kind + " has no wheels");
+    if (v.mission.empty()) r.Fail("wheel_encoders", "a 'mission': only physics turns the wheels, a scripted trajectory does not");
+  }
   r.Finish();
   return v;
 }

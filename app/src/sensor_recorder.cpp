@@ -37,6 +37,10 @@ SensorRecorder::SensorRecorder(const VehicleModel& v, const std::filesystem::pat
     baro_ = CreateOutputFile((dir / "baro.csv").string());
     std::fprintf(baro_.get(), "t_true_s,stamp_s,pressure_pa\n");
   }
+  if (v.wheel_encoders) {
+    wheels_ = CreateOutputFile((dir / "wheel_encoders.csv").string());
+    std::fprintf(wheels_.get(), "t_true_s,stamp_s,fl_counts,fr_counts,rl_counts,rr_counts\n");
+  }
 }
 
 void SensorRecorder::Consume(const comm::Delivery& d) {
@@ -64,6 +68,11 @@ void SensorRecorder::Consume(const comm::Delivery& d) {
                  imu->accel_mps2.z());
   } else if (const auto* baro = std::get_if<comm::BaroSample>(&d.message)) {
     std::fprintf(Need(baro_, "barometer"), "%.9f,%.9f,%.6f\n", t, core::ToSeconds(baro->stamp), baro->pressure_pa);
+  } else if (const auto* wheels = std::get_if<comm::WheelEncoderSample>(&d.message)) {
+    const auto& c = wheels->counts;
+    std::fprintf(Need(wheels_, "wheel encoder"), "%.9f,%.9f,%lld,%lld,%lld,%lld\n", t, core::ToSeconds(wheels->stamp),
+                 static_cast<long long>(c[0]), static_cast<long long>(c[1]), static_cast<long long>(c[2]),
+                 static_cast<long long>(c[3]));
   }
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // The sensor streams of one vehicle as CSV files (docs/outputs.md:
-// OUT/sensors/<vehicle>/laser_<laser>.csv, turret.csv, imu.csv, baro.csv),
+// OUT/sensors/<vehicle>/laser_<laser>.csv, turret.csv, imu.csv, baro.csv, wheel_encoders.csv),
 // written message by message as a sink. Private to the runner.
 #include <filesystem>
 #include <vector>
@@ -21,7 +21,8 @@ class SensorRecorder : public comm::MessageSink {
  private:
   const VehicleModel& vehicle_;
   std::vector<OutputFile> lasers_;  // by laser index
-  OutputFile turret_{nullptr, &std::fclose}, imu_{nullptr, &std::fclose}, baro_{nullptr, &std::fclose};
+  OutputFile turret_{nullptr, &std::fclose}, imu_{nullptr, &std::fclose}, baro_{nullptr, &std::fclose},
+      wheels_{nullptr, &std::fclose};
 };
 
 }  // namespace marssim::app

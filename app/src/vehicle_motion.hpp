@@ -25,6 +25,8 @@ class VehicleMotion {
   /// For a vehicle with a mission: its wheel or rotor states and mission figures so far.
   const vehicles::StateLog& states(std::size_t v) const { return log_->states(fleet_index_[v]); }
   vehicles::MissionFigures figures(std::size_t v) const { return fleet_->Figures(fleet_index_[v]); }
+  /// For a UGV with a mission: its wheel angles so far, at every physics step.
+  const vehicles::WheelAngleLog& wheel_angles(std::size_t v) const { return log_->wheel_angles(fleet_index_[v]); }
   /// Faults so far: the scripted routes' first, then the fleet's by vehicle.
   std::vector<Fault> faults() const;
 

@@ -268,7 +268,7 @@ World BuildWorld(const SceneConfig& config, const StartupProgress& progress) {
   w.scene = std::make_unique<terrain::RayScene>(*w.grid, w.frame, w.meshes_M);
   lap("build");
   for (const VehicleConfig& v : config.vehicles) {
-    VehicleModel m{v.name, v.kind, {}, std::nullopt, std::nullopt, MakeClock(v.clock), std::nullopt, std::nullopt};
+    VehicleModel m{v.name, v.kind, {}, std::nullopt, std::nullopt, MakeClock(v.clock), std::nullopt, std::nullopt, v.wheel_encoders};
     for (const LaserConfig& l : v.lasers) m.lasers.push_back(MakeLaser(l));
     if (v.imu) m.imu = MakeImu(*v.imu);
     if (v.barometer) m.barometer = MakeBarometer(*v.barometer, config.planet);

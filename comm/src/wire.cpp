@@ -23,8 +23,9 @@ class Writer {
   template <typename T>
   void Put(T v) {
     static_assert(std::is_trivially_copyable_v<T>);
-    const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
-    bytes.insert(bytes.end(), p, p + sizeof v);
+    const std::size_t at = bytes.size();
+    bytes.resize(at + sizeof v);
+    std::memcpy(bytes.data() + at, &v, sizeof v);
   }
   void Put(const Eigen::Vector3d& v) {
     for (int i = 0; i < 3; ++i) Put(v[i]);
@@ -90,6 +91,11 @@ struct PayloadWriter {
     w.Put(m.rate_radps);
     return 4;
   }
+  std::uint8_t operator()(const WheelEncoderSample& m) const {
+    w.Put(m.stamp);
+    for (std::int64_t c : m.counts) w.Put(c);
+    return 6;
+  }
   std::uint8_t operator()(const TruthPose& m) const {
     w.Put(m.t_true);
     w.Put(m.p_NB_N);
@@ -148,6 +154,12 @@ Message ReadPayload(std::uint8_t type, Reader& r) {
       m.t_true = r.Get<std::int64_t>();
       m.p_NB_N = r.GetVector();
       for (int i = 0; i < 4; ++i) m.q_NB.coeffs()[i] = r.Get<double>();
+      return m;
+    }
+    case 6: {
+      WheelEncoderSample m;
+      m.stamp = r.Get<std::int64_t>();
+      for (auto& c : m.counts) c = r.Get<std::int64_t>();
       return m;
     }
   }

@@ -32,6 +32,11 @@ Eigen::Isometry3d BodyPose(const NavigationFilter& f, const ImuMounting& m) {
   return X_NU * m.X_BU.inverse();
 }
 
+Eigen::Vector3d BodyAngularRate(const NavigationFilter& f, const ImuMounting& m) {
+  const Eigen::Matrix3d C_BN = m.X_BU.linear() * C_NU(f).transpose();
+  return m.X_BU.linear() * f.angular_rate_U() - C_BN * f.gravity().w_IN_N();
+}
+
 double ZeroVelocity(NavigationFilter& f, double sigma) {
   Matrix H = Jacobian(3);
   H.block<3, 3>(0, F::kVelocity).setIdentity();
@@ -51,7 +56,7 @@ double BodyVelocity(NavigationFilter& f, const ImuMounting& m, const Eigen::Vect
                     const Eigen::Vector3d& sigma) {
   const Eigen::Matrix3d C_NB = C_NU(f) * m.X_BU.linear().transpose();
   const Eigen::Matrix3d C_BN = C_NB.transpose();
-  const Eigen::Vector3d w_NB_B = m.X_BU.linear() * f.angular_rate_U() - C_BN * f.gravity().w_IN_N();
+  const Eigen::Vector3d w_NB_B = BodyAngularRate(f, m);
   const Eigen::Vector3d v_B_N = f.state().v_NU_N - C_NB * w_NB_B.cross(m.X_BU.translation());
   const Eigen::Vector3d v_B = C_BN * v_B_N;
   const Eigen::Matrix3d& C_BU = m.X_BU.linear();

@@ -30,6 +30,14 @@ const core::Planet& ValidatedPlanet(const StackConfig& c) {
   return *c.planet;
 }
 
+/// The noise of a ground vehicle's body velocity (x, y, z) at the filter's
+/// current yaw rate: `forward_mps` along x (odometry), the NHC's across, both
+/// widened by the skid of a turn.
+Eigen::Vector3d GroundVelocitySigmas(const NavigationFilter& f, const StackConfig& c, double forward_mps) {
+  const double skid = c.skid_sigma_m * std::abs(BodyAngularRate(f, c.mounting).z());
+  return {std::hypot(forward_mps, skid), std::hypot(c.nhc_sigma_mps, skid), c.nhc_sigma_mps};
+}
+
 }  // namespace
 
 void StackConfig::Validate() const {
@@ -38,10 +46,17 @@ void StackConfig::Validate() const {
   Require(alignment_s >= kLevellingS && std::isfinite(alignment_s), "alignment_s must be at least 1 s (the levelling)");
   for (const double s : {uncertainty.position_m.x(), uncertainty.position_m.y(), uncertainty.position_m.z(),
                          uncertainty.velocity_mps, uncertainty.heading_rad, uncertainty.baro_bias_m, nhc_sigma_mps,
-                         baro_sigma_m, baro_bias_walk}) {
+                         baro_sigma_m, baro_bias_walk, skid_sigma_m}) {
     Require(s >= 0.0 && std::isfinite(s), "uncertainties and noise figures must be finite and not negative");
   }
   Require(nhc_sigma_mps > 0.0 || !ground_vehicle, "nhc_sigma_mps must be positive on a ground vehicle");
+  if (wheels) {
+    Require(ground_vehicle, "wheel encoders on a vehicle that is not a ground vehicle");
+    Require(wheels->counts_per_revolution > 0, "wheel counts_per_revolution must be positive");
+    Require(wheels->wheel_radius_m > 0.0 && std::isfinite(wheels->wheel_radius_m), "wheel_radius_m must be positive");
+    Require(odometry_sigma_mps > 0.0 && std::isfinite(odometry_sigma_mps), "odometry_sigma_mps must be positive");
+    Require(odometry_slip >= 0.0 && std::isfinite(odometry_slip), "odometry_slip must be finite and not negative");
+  }
 }
 
 OnboardStack::OnboardStack(const StackConfig& config, SolutionSink on_solution)
@@ -56,15 +71,29 @@ const NavigationFilter* OnboardStack::filter() const { return fusion_ ? &fusion_
 void OnboardStack::Consume(const comm::Delivery& d) {
   if (const auto* imu = std::get_if<comm::ImuSample>(&d.message)) OnImu(*imu);
   if (const auto* baro = std::get_if<comm::BaroSample>(&d.message)) OnBaro(*baro);
+  if (const auto* wheels = std::get_if<comm::WheelEncoderSample>(&d.message)) OnWheels(*wheels);
+}
+
+bool OnboardStack::AlignedAt(core::Time stamp) const {
+  return samples_ > 0 && core::ToSeconds(stamp - first_stamp_) + config_.imu_period_s >= config_.alignment_s;
+}
+
+void OnboardStack::ResetWindow() {
+  gyro_sum_.setZero();
+  force_sum_.setZero();
+  gyro_sum2_ = force_sum2_ = 0.0;
+  window_samples_ = 0;
 }
 
 void OnboardStack::OnImu(const comm::ImuSample& m) {
   const double tau = config_.imu_period_s;
-  if (samples_++ == 0) first_stamp_ = m.stamp;
+  if (samples_++ == 0) {
+    first_stamp_ = m.stamp;
+    window_start_ = m.stamp - core::FromSeconds(tau);
+  }
   gyro_sum_ += m.gyro_radps;
   force_sum_ += m.accel_mps2;
   ++window_samples_;
-  const double since_start = core::ToSeconds(m.stamp - first_stamp_) + tau;
   if (!fusion_) {
     gyro_sum2_ += m.gyro_radps.squaredNorm();
     force_sum2_ += m.accel_mps2.squaredNorm();
@@ -73,11 +102,9 @@ void OnboardStack::OnImu(const comm::ImuSample& m) {
     const double n = window_samples_;
     const double force_spread = std::sqrt(std::max(0.0, force_sum2_ / n - (force_sum_ / n).squaredNorm()) / 3.0);
     const double rate_spread = std::sqrt(std::max(0.0, gyro_sum2_ / n - (gyro_sum_ / n).squaredNorm()) / 3.0);
-    gyro_sum2_ = force_sum2_ = 0.0;
     if (force_spread > kStillForceSpreadMps2 || rate_spread > kStillRateSpreadRadps) {
-      gyro_sum_.setZero();
-      force_sum_.setZero();
-      window_samples_ = 0;
+      ResetWindow();
+      window_start_ = m.stamp;
       return;
     }
     // The levelled start: the body origin where the scene says, heading as it
@@ -98,32 +125,33 @@ void OnboardStack::OnImu(const comm::ImuSample& m) {
     prior.gyro_bias = mean_w - C_NU.transpose() * gravity_.w_IN_N();
     NavigationFilter filter(gravity_, config_.imu, prior.state, prior.covariance, config_.baro_bias_walk, prior.gyro_bias);
     fusion_ = std::make_unique<DelayedFusion>(filter, config_.max_delay);
-    gyro_sum_.setZero();
-    force_sum_.setZero();
-    window_samples_ = 0;
+    ResetWindow();
+    window_start_ = m.stamp;
     Emit(m.stamp);
     return;
   }
   fusion_->Propagate(m.stamp, {m.gyro_radps * tau, m.accel_mps2 * tau, tau});
   if (window_samples_ * tau + 0.5 * tau >= kAidPeriodS) {
-    const bool aligning = since_start < config_.alignment_s;
+    const bool aligning = !AlignedAt(m.stamp);
     const Eigen::Vector3d mean_w = gyro_sum_ / window_samples_;
     const double zaru_sigma = config_.imu.gyro_noise_density / std::sqrt(window_samples_ * tau);
     const ImuMounting mounting = config_.mounting;
-    const double nhc = config_.nhc_sigma_mps;
     if (aligning) {
       fusion_->Measure(m.stamp, [mean_w, zaru_sigma](NavigationFilter& f) {
         ZeroVelocity(f, kStillSigmaMps);
         ZeroAngularRate(f, mean_w, zaru_sigma);
       });
+    } else if (config_.wheels) {
+      // The encoders decide (OnWheels) whether this was a stop; they also carry the NHC.
+      still_candidate_ = StillCandidate{window_start_, m.stamp, mean_w, zaru_sigma};
     } else if (config_.ground_vehicle) {
-      fusion_->Measure(m.stamp, [mounting, nhc](NavigationFilter& f) {
-        BodyVelocity(f, mounting, Eigen::Vector3i(0, 1, 1), Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(nhc));
+      const StackConfig& c = config_;
+      fusion_->Measure(m.stamp, [mounting, &c](NavigationFilter& f) {
+        BodyVelocity(f, mounting, Eigen::Vector3i(0, 1, 1), Eigen::Vector3d::Zero(), GroundVelocitySigmas(f, c, 0.0));
       });
     }
-    gyro_sum_.setZero();
-    force_sum_.setZero();
-    window_samples_ = 0;
+    ResetWindow();
+    window_start_ = m.stamp;
   }
   Emit(m.stamp);
 }
@@ -138,6 +166,50 @@ void OnboardStack::OnBaro(const comm::BaroSample& m) {
   fusion_->Measure(m.stamp, [=](NavigationFilter& f) { BaroAltitude(f, mounting, altitude, sigma, origin); });
 }
 
+void OnboardStack::OnWheels(const comm::WheelEncoderSample& m) {
+  if (!config_.wheels) return;
+  if (!wheels_last_ || m.counts != wheels_last_->counts) wheels_moved_ = m.stamp;
+  wheels_last_ = m;
+  if (!fusion_ || !AlignedAt(m.stamp) || !odometry_from_) {
+    odometry_from_ = m;
+    return;
+  }
+  const ImuMounting mounting = config_.mounting;
+  // A stop: no wheel turned by a count through a whole IMU window, which the
+  // skid-steer's locked wheels hold still (they cannot roll, and it cannot turn).
+  if (still_candidate_ && m.stamp >= still_candidate_->end) {
+    if (wheels_moved_ <= still_candidate_->start) {
+      const StillCandidate c = *still_candidate_;
+      fusion_->Measure(c.end, [c](NavigationFilter& f) {
+        ZeroVelocity(f, kStillSigmaMps);
+        ZeroAngularRate(f, c.mean_gyro_U, c.zaru_sigma);
+      });
+    }
+    still_candidate_.reset();
+  }
+  const comm::WheelEncoderSample from = *odometry_from_;
+  const double dt = core::ToSeconds(m.stamp - from.stamp);
+  if (dt + 1e-9 < kAidPeriodS) return;
+  odometry_from_ = m;
+  if (m.counts == from.counts) return;  // standing: the stop's updates cover it
+  // The wheels' mean travel is the body's forward travel (skid steering turns
+  // by the left–right difference); slip makes it a measurement of rotation, not
+  // ground speed, so its noise grows with the wheels' mean surface speed.
+  double travel = 0.0, surface = 0.0;
+  for (int w = 0; w < 4; ++w) {
+    const double d = static_cast<double>(m.counts[w] - from.counts[w]) * config_.wheels->metres_per_count();
+    travel += 0.25 * d;
+    surface += 0.25 * std::abs(d);
+  }
+  const double speed = travel / dt;
+  const double sigma = std::hypot(config_.odometry_sigma_mps, config_.odometry_slip * surface / dt);
+  const StackConfig& c = config_;
+  // The mean speed over the interval is the speed at its middle (to second order).
+  fusion_->Measure(from.stamp + (m.stamp - from.stamp) / 2, [mounting, speed, sigma, &c](NavigationFilter& f) {
+    BodyVelocity(f, mounting, Eigen::Vector3i(1, 1, 1), Eigen::Vector3d(speed, 0.0, 0.0), GroundVelocitySigmas(f, c, sigma));
+  });
+}
+
 void OnboardStack::Emit(core::Time stamp) {
   if (!on_solution_) return;
   const NavigationFilter& f = fusion_->filter();
@@ -145,10 +217,10 @@ void OnboardStack::Emit(core::Time stamp) {
   s.stamp = stamp;
   s.X_NB = BodyPose(f, config_.mounting);
   const Eigen::Matrix3d C_NB = s.X_NB.linear();
-  const Eigen::Vector3d w_NB_B = config_.mounting.X_BU.linear() * f.angular_rate_U() - C_NB.transpose() * gravity_.w_IN_N();
+  const Eigen::Vector3d w_NB_B = BodyAngularRate(f, config_.mounting);
   s.v_NB_N = f.state().v_NU_N - C_NB * w_NB_B.cross(config_.mounting.X_BU.translation());
   s.covariance = f.covariance().topLeftCorner<9, 9>();
-  s.aligned = core::ToSeconds(stamp - first_stamp_) + config_.imu_period_s >= config_.alignment_s;
+  s.aligned = AlignedAt(stamp);
   on_solution_(s);
 }
 

@@ -5,6 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "marssim/app/scene_config.hpp"
 #include "test_support.hpp"
 
@@ -26,6 +31,7 @@ vehicles:
     imu: {model: adis16488, rate_hz: 200}
     barometer: {rate_hz: 10}
     clock: {resolution_s: 0.01}   # coarse: many messages share a stamp
+    wheel_encoders: {counts_per_revolution: 4096, rate_hz: 50}
     mission:
       - {east_north_m: [10, 15]}
       - {east_north_m: [20, 15], speed_mps: 0.5}
@@ -81,11 +87,40 @@ TEST(Simulation, TheRecordsAndStreamsDoNotDependOnHowFarItIsAdvancedAtATime) {
     steps.WriteOutputs();
   }
   for (const char* f : {"records/driven.msgs", "records/scripted.msgs", "sensors/driven/laser_l.csv", "sensors/driven/imu.csv",
-                        "sensors/driven/turret.csv", "states/driven.csv", "maps/merged.bt"}) {
+                        "sensors/driven/turret.csv", "sensors/driven/wheel_encoders.csv", "states/driven.csv", "maps/merged.bt"}) {
     const std::string a = marssim::testing::ReadFile(dir / (std::string("whole/") + f));
     EXPECT_GT(a.size(), 100u) << f;
     EXPECT_TRUE(a == marssim::testing::ReadFile(dir / (std::string("steps/") + f))) << f;
   }
+}
+
+// The encoders count what the physics wheels turned: the four wheels' mean
+// count, at 2π·0.135 m / 4096 per count, is the distance the body drove, to the
+// slip of a straight drive on firm ground.
+TEST(Simulation, WheelEncodersCountTheDistanceTheWheelsRolled) {
+  TempDir dir;
+  const World w = Build(dir, kTwoVehicles);
+  {
+    Simulation sim(w, dir / "out", false);
+    sim.WriteOutputs();
+  }
+  const std::string csv = marssim::testing::ReadFile(dir / "out/sensors/driven/wheel_encoders.csv");
+  ASSERT_EQ(csv.rfind("t_true_s,stamp_s,fl_counts,fr_counts,rl_counts,rr_counts\n", 0), 0u);
+  std::vector<std::string> lines;
+  std::istringstream in(csv);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  EXPECT_EQ(lines.size(), 1u + 101u);  // 0, 0.02 … 2 s
+  double t = 0.0, stamp = 0.0;
+  long long c[4];
+  ASSERT_EQ(std::sscanf(lines.back().c_str(), "%lf,%lf,%lld,%lld,%lld,%lld", &t, &stamp, &c[0], &c[1], &c[2], &c[3]), 6);
+  EXPECT_DOUBLE_EQ(t, 2.0);
+  const double rolled = 0.25 * static_cast<double>(c[0] + c[1] + c[2] + c[3]) * 2.0 * 3.14159265358979 * 0.135 / 4096;
+  Simulation reference(w, "", false);
+  reference.AdvanceTo(core::FromSeconds(2.0));
+  const auto& truth = reference.truth(0);
+  const double driven = (truth.X_NB(core::FromSeconds(2.0)).translation() - truth.X_NB(0).translation()).norm();
+  EXPECT_GT(driven, 0.3);
+  EXPECT_NEAR(rolled, driven, 0.03 * driven) << "rolled " << rolled << " m, drove " << driven << " m";
 }
 
 TEST(Simulation, AVehicleThatDrivesOffTheDemIsAReportedFaultNotACrash) {

@@ -22,7 +22,7 @@ std::vector<Message> Messages() {
   scan.range_m = {1.5f, 0.0f};
   scan.status = {BeamStatus::kOk, BeamStatus::kNoReturn};
   return {ImuSample{5'000'000, Eigen::Vector3d(1e-4, 0, 2), Eigen::Vector3d(0, 0, -3.71)}, BaroSample{10'000'000, 699.5},
-          scan, TurretSync{25'000'000, 0.5, 0.25}};
+          scan, TurretSync{25'000'000, 0.5, 0.25}, WheelEncoderSample{30'000'000, {10, 11, -12, 13}}};
 }
 
 std::string Write(const TempDir& dir) {

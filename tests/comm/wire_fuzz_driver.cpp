@@ -24,7 +24,8 @@ std::vector<std::vector<std::uint8_t>> Seeds() {
   comm::ImuSample imu;
   imu.accel_mps2.z() = -3.71;
   return {comm::Encode(imu), comm::Encode(comm::BaroSample{5, 699.0}), comm::Encode(scan),
-          comm::Encode(comm::TurretSync{1, 0.5, 0.6}), comm::Encode(comm::TruthPose{})};
+          comm::Encode(comm::TurretSync{1, 0.5, 0.6}), comm::Encode(comm::TruthPose{}),
+          comm::Encode(comm::WheelEncoderSample{7, {1, -2, 3, 4096}})};
 }
 
 void Mutate(std::vector<std::uint8_t>& b, core::RandomStream& r, const std::vector<std::vector<std::uint8_t>>& seeds) {

@@ -26,7 +26,8 @@ std::vector<Message> Samples() {
   truth.t_true = 42;
   truth.p_NB_N = Eigen::Vector3d(1.5, -2.25, 1e9);
   truth.q_NB = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
-  return {imu, baro, scan, sync, truth};
+  WheelEncoderSample wheels{-3, {0, -1, std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::min()}};
+  return {imu, baro, scan, sync, truth, wheels};
 }
 
 }  // namespace

@@ -73,6 +73,49 @@ std::vector<NavigationSolution> FeedStill(const StackConfig& config, double seco
   return out;
 }
 
+/// A UGV's straight drive along its heading on level ground: still until 12 s,
+/// up to 0.5 m/s in 2 s, on until 40 s, down in 2 s, then still to 50 s.
+double DriveDistance(double t) {
+  auto ramp = [](double s) { return s <= 0 ? 0.0 : s >= 2 ? s - 1.0 : s * s * s / 4 - s * s * s * s / 16; };  // ∫ of a smooth 0→1 in 2 s
+  return 0.5 * (ramp(t - 12.0) - ramp(t - 40.0));
+}
+
+StackConfig UgvConfig(bool wheels) {
+  StackConfig c = StillUavConfig();
+  c.ground_vehicle = true;
+  c.baro_sigma_m = 0.0;
+  c.start_p_OB_N = Eigen::Vector3d(1.0, 2.0, 0.0);
+  if (wheels) c.wheels = comm::WheelOdometryGeometry{};
+  return c;
+}
+
+/// Feeds the drive to a stack: IMU samples at 200 Hz from a NoisyImu of the
+/// config's figures, and the four wheels' counts at 50 Hz (rolling without
+/// slip). Returns every solution.
+std::vector<NavigationSolution> FeedDrive(const StackConfig& config, std::uint64_t seed) {
+  const core::LocalGravity gravity(*config.planet, config.latitude_rad, config.origin_elevation_m);
+  const Eigen::Matrix3d R_NB = core::RotZ(config.start_heading_rad);
+  const Eigen::Matrix3d R_NU = R_NB * config.mounting.X_BU.linear();
+  const Eigen::Vector3d p_U0 = config.start_p_OB_N + R_NB * config.mounting.X_BU.translation();
+  const Motion drive{[&](double) { return R_NU; },
+                     [&](double t) { return Eigen::Vector3d(p_U0 + R_NB.col(0) * DriveDistance(t)); }};
+  NoisyImu imu(config.imu, seed);
+  std::vector<NavigationSolution> out;
+  OnboardStack stack(config, [&](const NavigationSolution& s) { out.push_back(s); });
+  const comm::WheelOdometryGeometry wheels;
+  for (int k = 1; k <= 50 * 200; ++k) {
+    const double t = 0.005 * k;
+    const ImuIncrement raw = imu.Corrupt(IdealIncrement(drive, gravity, t - 0.005, 0.005, 2));
+    const comm::Message m = comm::ImuSample{core::FromSeconds(t), raw.dtheta_rad / 0.005, raw.dv_mps / 0.005};
+    stack.Consume({comm::kImuSource, std::nullopt, m});
+    if (k % 4 != 0) continue;
+    const auto count = static_cast<std::int64_t>(std::floor(DriveDistance(t) / wheels.metres_per_count()));
+    const comm::Message e = comm::WheelEncoderSample{core::FromSeconds(t), {count, count, count, count}};
+    stack.Consume({comm::kWheelEncoderSource, std::nullopt, e});
+  }
+  return out;
+}
+
 }  // namespace
 
 // A UAV standing on its feet, then hovering still for 5 min with nothing but its
@@ -117,6 +160,35 @@ TEST(OnboardStack, TheLevelledGyroBiasesSeeThePlanetTurnAtTheScenesHeading) {
   }
 }
 
+// The wheel encoders give the forward speed, and their stillness the stops:
+// a 14 m drive with ADIS16488 errors ends within 1 % of it and inside the
+// filter's 3σ, and
+// standing after it, zero-velocity updates hold the velocity to mm/s. Without
+// encoders the same drive has no forward aid and no stop updates.
+TEST(OnboardStack, WheelOdometryHoldsTheDriveAndItsStopsBecomeZeroVelocityUpdates) {
+  const double driven = DriveDistance(50.0);
+  for (std::uint64_t seed : {41u, 42u, 43u}) {
+    const std::vector<NavigationSolution> with = FeedDrive(UgvConfig(true), seed);
+    const std::vector<NavigationSolution> without = FeedDrive(UgvConfig(false), seed);
+    ASSERT_FALSE(with.empty());
+    const StackConfig c = UgvConfig(true);
+    const Eigen::Vector3d truth = c.start_p_OB_N + core::RotZ(c.start_heading_rad).col(0) * driven;
+    const double error = (with.back().X_NB.translation() - truth).head<2>().norm();
+    const double error_without = (without.back().X_NB.translation() - truth).head<2>().norm();
+    const double sigma_p = std::sqrt(with.back().covariance.block<2, 2>(0, 0).trace());
+    const double sigma_v = std::sqrt(with.back().covariance.block<3, 3>(3, 3).trace());
+    const double sigma_v_without = std::sqrt(without.back().covariance.block<3, 3>(3, 3).trace());
+    std::printf("seed %llu: %.1f m driven; with encoders %.3f m off (1σ %.3f m), velocity 1σ %.4f m/s standing; "
+                "without %.3f m, %.4f m/s\n", static_cast<unsigned long long>(seed), driven, error, sigma_p, sigma_v,
+                error_without, sigma_v_without);
+    EXPECT_LT(error, 0.01 * driven) << seed;
+    EXPECT_LT(error, 3 * sigma_p) << seed;
+    EXPECT_LT(sigma_v, 0.003) << seed;
+    EXPECT_GT(sigma_v_without, 10 * sigma_v) << seed;
+    EXPECT_LT(with.back().v_NB_N.norm(), 0.005) << seed;
+  }
+}
+
 TEST(OnboardStack, RefusesAConfigurationItCannotRunNamingTheField) {
   StackConfig c = StillUavConfig();
   c.uncertainty.heading_rad = -1.0;
@@ -131,6 +203,12 @@ TEST(OnboardStack, RefusesAConfigurationItCannotRunNamingTheField) {
   }
   c = StillUavConfig();
   c.uncertainty.position_m.x() = std::nan("");
+  EXPECT_THROW(OnboardStack(c, nullptr), core::InputError);
+  c = StillUavConfig();  // not a ground vehicle
+  c.wheels = comm::WheelOdometryGeometry{};
+  EXPECT_THROW(OnboardStack(c, nullptr), core::InputError);
+  c = UgvConfig(true);
+  c.wheels->counts_per_revolution = 0;
   EXPECT_THROW(OnboardStack(c, nullptr), core::InputError);
 }
 

@@ -140,6 +140,14 @@ bool Fleet::stopped(std::size_t k) const { return members_.at(k)->stopped; }
 const std::vector<VehicleFault>& Fleet::faults(std::size_t k) const { return members_.at(k)->faults; }
 const std::vector<std::string>& Fleet::state_header(std::size_t k) const { return members_.at(k)->header; }
 
+std::optional<std::array<double, 4>> Fleet::WheelAngles(std::size_t k) const {
+  const Member& m = *members_.at(k);
+  if (!m.ugv) return std::nullopt;
+  std::array<double, 4> a{};
+  for (int w = 0; w < 4; ++w) a[w] = m.ugv->wheels()[w].angle_rad;
+  return a;
+}
+
 std::vector<double> Fleet::StateRow(std::size_t k) const {
   const Member& m = *members_.at(k);
   std::vector<double> row;
@@ -165,6 +173,7 @@ FleetLog::FleetLog(const Fleet& fleet, core::Time end)
   for (std::size_t k = 0; k < fleet.size(); ++k) {
     truth_.emplace_back(std::vector<Waypoint>{{fleet.time(), fleet.X_NB(k)}});
     states_.push_back({fleet.state_header(k), {}});
+    wheel_angles_.emplace_back();
   }
   Record(fleet);
 }
@@ -174,6 +183,11 @@ void FleetLog::Record(const Fleet& fleet) {
   if (t > end_) return;
   for (std::size_t k = 0; k < fleet.size(); ++k) {
     if (t > truth_[k].end_time()) truth_[k].Append({t, fleet.X_NB(k)});
+    WheelAngleLog& wheels = wheel_angles_[k];
+    if (const auto angles = fleet.WheelAngles(k); angles && (wheels.t.empty() || t > wheels.t.back())) {
+      wheels.t.push_back(t);
+      wheels.angle_rad.push_back(*angles);
+    }
     if (steps_ % state_every_ != 0) continue;
     std::vector<double> row{core::ToSeconds(t)};
     const std::vector<double> state = fleet.StateRow(k);

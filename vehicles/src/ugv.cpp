@@ -72,6 +72,7 @@ bool Ugv::ApplyForces(const TerrainSurface& ground, double dt) {
     WheelState& ws = wheels_[w];
     const double step = params_.max_wheel_accel_radps2 * dt;
     ws.speed_radps += std::clamp(ws.command_radps - ws.speed_radps, -step, step);
+    ws.angle_rad += ws.speed_radps * dt;
     ws.contact = contacts_[w].Update(distance[w], normal[w], mount[w], down, reach + s[w] * travel,
                                      body_.PointVelocity(mount[w], X), forward, ws.speed_radps * params_.wheel_radius_m,
                                      max_traction, dt);

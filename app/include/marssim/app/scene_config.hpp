@@ -12,6 +12,7 @@
 #include "marssim/render/frame_spec.hpp"
 #include "marssim/sensors/laser_mount.hpp"
 #include "marssim/sensors/utm30lx.hpp"
+#include "marssim/sensors/wheel_encoders.hpp"
 #include "marssim/terrain/procedural.hpp"
 
 namespace marssim::app {
@@ -102,6 +103,7 @@ struct VehicleConfig {
   std::vector<LaserConfig> lasers;
   std::optional<ImuSceneConfig> imu;
   std::optional<BarometerSceneConfig> barometer;
+  std::optional<sensors::WheelEncoderConfig> wheel_encoders;  // UGV with a mission
   ClockSceneConfig clock;
 };
 

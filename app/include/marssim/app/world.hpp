@@ -48,6 +48,7 @@ struct VehicleModel {
   /// the scripted route (scene key `trajectory`) in map coordinates, each
   /// waypoint on the DEM; z is the agl of a terrain follower, else the height.
   std::optional<vehicles::Trajectory> route_M;
+  std::optional<sensors::WheelEncoderConfig> wheel_encoders;  // a UGV with a mission
 };
 
 /// The fixed model of a run (MuJoCo's mjModel): terrain, meshes, the ray scene

@@ -15,6 +15,7 @@ namespace marssim::comm {
 /// A turret's sync pulses come from the source of the laser it carries.
 constexpr std::uint16_t kImuSource = 1;
 constexpr std::uint16_t kBarometerSource = 2;
+constexpr std::uint16_t kWheelEncoderSource = 3;
 constexpr std::uint16_t kFirstLaserSource = 16;  // laser k of a vehicle is kFirstLaserSource + k
 constexpr std::uint16_t LaserSource(std::size_t laser) { return static_cast<std::uint16_t>(kFirstLaserSource + laser); }
 

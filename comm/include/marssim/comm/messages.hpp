@@ -1,6 +1,8 @@
 #pragma once
 #include <Eigen/Geometry>
 
+#include <array>
+#include <cstdint>
 #include <variant>
 
 #include "marssim/comm/laser_scan.hpp"
@@ -25,6 +27,16 @@ struct BaroSample {
   bool operator==(const BaroSample& o) const { return stamp == o.stamp && pressure_pa == o.pressure_pa; }
 };
 
+/// The four wheel encoders of a skid-steer UGV, latched together: each
+/// wheel's count since power-on, front-left, front-right, rear-left, rear-right
+/// (WheelOdometryGeometry converts counts to wheel rotation). A count tells
+/// wheel rotation, not ground travel: the wheels slip.
+struct WheelEncoderSample {
+  core::Time stamp = 0;                       // readout-unit stamp [ns]
+  std::array<std::int64_t, 4> counts{};       // FL, FR, RL, RR
+  bool operator==(const WheelEncoderSample& o) const { return stamp == o.stamp && counts == o.counts; }
+};
+
 /// Truth pose of a body, for evaluators only (never sent to a vehicle's stack).
 struct TruthPose {
   core::Time t_true = 0;                                       // simulator time [ns]
@@ -43,6 +55,6 @@ inline bool operator==(const LaserScan& a, const LaserScan& b) {
          a.front_step == b.front_step && a.first_step == b.first_step && a.range_m == b.range_m && a.status == b.status;
 }
 
-using Message = std::variant<ImuSample, BaroSample, LaserScan, TurretSync, TruthPose>;
+using Message = std::variant<ImuSample, BaroSample, LaserScan, TurretSync, TruthPose, WheelEncoderSample>;
 
 }  // namespace marssim::comm

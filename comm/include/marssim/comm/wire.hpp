@@ -12,7 +12,8 @@ namespace marssim::comm {
 ///   offset  size  field
 ///   0       4     magic "MSIM"
 ///   4       1     version (1)
-///   5       1     type: 1 IMU, 2 baro, 3 laser scan, 4 turret sync, 5 truth pose
+///   5       1     type: 1 IMU, 2 baro, 3 laser scan, 4 turret sync, 5 truth pose,
+///                 6 wheel encoders
 ///   6       2     source id (which sensor of which vehicle; the link assigns it)
 ///   8       4     payload length L
 ///   12      L     payload (fields in declaration order; doubles as IEEE-754 binary64)
@@ -20,7 +21,8 @@ namespace marssim::comm {
 ///
 /// Laser payload: stamp i64, scan_period i64, steps_per_revolution i32,
 /// front_step i32, first_step i32, beam count u32 (≤ 1440), ranges f32[n],
-/// statuses u8[n]. A frame is at most kMaxFrameBytes.
+/// statuses u8[n]. Wheel encoders: stamp i64, counts i64[4] (FL, FR, RL, RR).
+/// A frame is at most kMaxFrameBytes.
 constexpr std::uint8_t kWireVersion = 1;
 constexpr std::size_t kMaxFrameBytes = 1 << 16;
 

@@ -16,6 +16,10 @@ struct ImuMounting {
 /// The body pose X_NB the filter believes (B = U·X_UB).
 Eigen::Isometry3d BodyPose(const NavigationFilter& f, const ImuMounting& m);
 
+/// The body's angular rate relative to N, in B: ω_NB_B = C_BU·ω_IU_U − C_BN·ω_IN_N
+/// (the gyro's bias-corrected rate less the planet's rotation).
+Eigen::Vector3d BodyAngularRate(const NavigationFilter& f, const ImuMounting& m);
+
 /// Zero-velocity update: the vehicle stands still, v = 0 with σ per axis [m/s].
 double ZeroVelocity(NavigationFilter& f, double sigma_mps);
 

@@ -6,8 +6,10 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 
 #include "marssim/comm/message_sink.hpp"
+#include "marssim/comm/wheel_odometry_geometry.hpp"
 #include "marssim/core/planet.hpp"
 #include "marssim/estimation/alignment.hpp"
 #include "marssim/estimation/delayed_fusion.hpp"
@@ -30,6 +32,16 @@ struct StackConfig {
   double alignment_s = 10.0;               // standing still at the start; its first still second levels
   bool ground_vehicle = true;              // non-holonomic constraints once aligned
   double nhc_sigma_mps = 0.05;             // what skid and bounce leave of "no sideways, no vertical"
+  /// What a skid-steer turn adds to the forward and sideways noise, per rad/s of
+  /// yaw rate: the turn's instantaneous centre of rotation wanders off the body
+  /// origin along x (Mandow et al. 2007, the ICR kinematics of skid steering), so
+  /// v_y = −ω_z·x_ICR, and the wheels slip unevenly.
+  double skid_sigma_m = 0.15;
+  /// A UGV's wheel encoders: its forward speed from the wheels' mean rotation,
+  /// and its stops (no wheel turns) for zero-velocity and zero-rate updates.
+  std::optional<comm::WheelOdometryGeometry> wheels;
+  double odometry_sigma_mps = 0.01;        // the forward speed's noise floor
+  double odometry_slip = 0.05;             // and its part that grows with the wheels' mean surface speed
   double baro_sigma_m = 0.0;               // one reading's altitude noise; 0: no barometer
   double baro_bias_walk = 0.0;             // [m/√s]
   core::Time max_delay = core::FromSeconds(10.0);  // how late an aid may arrive
@@ -59,6 +71,10 @@ class OnboardStack : public comm::MessageSink {
  private:
   void OnImu(const comm::ImuSample& m);
   void OnBaro(const comm::BaroSample& m);
+  void OnWheels(const comm::WheelEncoderSample& m);
+  void ResetWindow();
+  /// Whether the alignment is over at `stamp` (its time counts from the first IMU sample's interval).
+  bool AlignedAt(core::Time stamp) const;
   void Emit(core::Time stamp);
 
   StackConfig config_;
@@ -70,6 +86,17 @@ class OnboardStack : public comm::MessageSink {
   Eigen::Vector3d gyro_sum_ = Eigen::Vector3d::Zero(), force_sum_ = Eigen::Vector3d::Zero();
   double gyro_sum2_ = 0.0, force_sum2_ = 0.0;  // of the levelling window, for its stillness
   int window_samples_ = 0;
+  core::Time window_start_ = 0;               // the IMU aid window's first interval begins here
+  /// An IMU aid window after alignment, waiting for the encoders to say
+  /// whether the vehicle stood still through it.
+  struct StillCandidate {
+    core::Time start, end;
+    Eigen::Vector3d mean_gyro_U;
+    double zaru_sigma;
+  };
+  std::optional<StillCandidate> still_candidate_;
+  std::optional<comm::WheelEncoderSample> wheels_last_, odometry_from_;
+  core::Time wheels_moved_ = 0;               // stamp of the newest encoder sample whose counts had changed
 };
 
 }  // namespace marssim::estimation

@@ -3,7 +3,9 @@
 // world and its pilot, advanced one physics step at a time.
 #include <Eigen/Geometry>
 
+#include <array>
 #include <functional>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -64,6 +66,8 @@ class Fleet {
   /// The wheel (UGV) or rotor (UAV) state now, and its column names.
   const std::vector<std::string>& state_header(std::size_t k) const;
   std::vector<double> StateRow(std::size_t k) const;
+  /// A UGV's wheel angles now (FL, FR, RL, RR) [rad]; none for a UAV.
+  std::optional<std::array<double, 4>> WheelAngles(std::size_t k) const;
   MissionFigures Figures(std::size_t k) const;
 
  private:
@@ -83,8 +87,14 @@ struct StateLog {
   std::vector<std::vector<double>> rows;   // t_s, then the columns
 };
 
+/// A UGV's wheel angles at every physics step, for its wheel encoders.
+struct WheelAngleLog {
+  std::vector<core::Time> t;
+  std::vector<std::array<double, 4>> angle_rad;  // FL, FR, RL, RR
+};
+
 /// What a fleet did, recorded at every physics step: each member's truth X_NB
-/// (body forward-right-down, in N) and its states at 100 Hz.
+/// (body forward-right-down, in N) and wheel angles (UGV), and its states at 100 Hz.
 class FleetLog {
  public:
   /// Records the fleet's start; times past `end` are never recorded (a last
@@ -94,6 +104,7 @@ class FleetLog {
   void Record(const Fleet& fleet);
   const Trajectory& truth(std::size_t k) const { return truth_.at(k); }
   const StateLog& states(std::size_t k) const { return states_.at(k); }
+  const WheelAngleLog& wheel_angles(std::size_t k) const { return wheel_angles_.at(k); }
 
  private:
   core::Time end_;
@@ -101,6 +112,7 @@ class FleetLog {
   std::int64_t steps_ = 0;
   std::vector<Trajectory> truth_;
   std::vector<StateLog> states_;
+  std::vector<WheelAngleLog> wheel_angles_;
 };
 
 /// What a vehicle did in SimulateMissions.

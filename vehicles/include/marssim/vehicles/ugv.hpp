@@ -39,6 +39,7 @@ struct UgvParams {
 std::array<double, 4> SkidSteerWheelSpeeds(const UgvParams& params, double v_mps, double w_radps);
 
 struct WheelState {
+  double angle_rad = 0.0;     // turned since the start (what an encoder on the wheel reads)
   double speed_radps = 0.0;
   double command_radps = 0.0;
   ContactForce contact;

@@ -337,6 +337,9 @@ McapExport ExportMcap(const std::string& run_dir, const std::string& out,
   const std::string imu_schema = Schema("marssim.ImuSample", R"("stamp":)" + TimeSchema() + R"(,"angular_velocity_radps":)" +
                                                                  kVector3 + R"(,"specific_force_mps2":)" + kVector3);
   const std::string baro_schema = Schema("marssim.BarometerSample", R"("stamp":)" + TimeSchema() + R"(,"pressure_pa":{"type":"number"})");
+  const std::string counts = R"({"type":"integer"})";
+  const std::string wheels_schema = Schema("marssim.WheelEncoderSample", R"("stamp":)" + TimeSchema() + R"(,"counts":{"type":"object","properties":{"fl":)" +
+                                                                             counts + R"(,"fr":)" + counts + R"(,"rl":)" + counts + R"(,"rr":)" + counts + "}}");
   for (const VehicleConfig& v : scene.vehicles) {
     const fs::path sensors = run / "sensors" / v.name;
     AddTrajectory(run / "trajectories" / (v.name + "_truth.tum"), v.name, origin, ch, &sources);
@@ -351,6 +354,13 @@ McapExport ExportMcap(const std::string& run_dir, const std::string& out,
                [](const CsvRows& r, const std::vector<std::string>& f) {
                  return Json{{"timestamp", Stamp(r.Number(f, 0))}, {"frame_id", "baro"}, {"stamp", Stamp(r.Number(f, 1))},
                              {"pressure_pa", r.Number(f, 2)}};
+               },
+               ch, &sources);
+    AddSamples(sensors / "wheel_encoders.csv", "/" + v.name + "/wheel_encoders", "marssim.WheelEncoderSample", wheels_schema,
+               [](const CsvRows& r, const std::vector<std::string>& f) {
+                 auto count = [&](std::size_t i) { return static_cast<std::int64_t>(r.Number(f, i)); };
+                 return Json{{"timestamp", Stamp(r.Number(f, 0))}, {"frame_id", "wheels"}, {"stamp", Stamp(r.Number(f, 1))},
+                             {"counts", {{"fl", count(2)}, {"fr", count(3)}, {"rl", count(4)}, {"rr", count(5)}}}};
                },
                ch, &sources);
     AddScans(run, v, origin, ch, &sources);

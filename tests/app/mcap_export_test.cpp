@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "marssim/core/error.hpp"
+#include "marssim/core/text_fields.hpp"
 #include "mcap_reader.hpp"
 #include "test_support.hpp"
 
@@ -70,6 +71,39 @@ vehicles:
   static TempDir* dir_;
 };
 TempDir* McapExportTest::dir_ = nullptr;
+
+// A UGV driven by physics with wheel encoders: each row of its encoder CSV is
+// one message with the four counts.
+TEST(McapExport, WheelEncoderRowsAreMessagesWithTheirCounts) {
+  TempDir dir;
+  WriteFile(dir / "s.yaml", R"(name: t
+duration_s: 0.5
+terrain:
+  generate: {size_m: [30, 30], resolution_m: 0.5}
+vehicles:
+  - name: ugv
+    kind: ugv
+    mission: [{east_north_m: [12, 15]}, {east_north_m: [20, 15], speed_mps: 1.0}]
+    wheel_encoders: {rate_hz: 20}
+)");
+  ASSERT_EQ(RunMarssim({"run", dir / "s.yaml", "--out", dir / "run"}).exit_code, 0);
+  ExportMcap(dir / "run", dir / "run.mcap");
+  const auto f = ReadMcap(dir / "run.mcap");
+  std::ifstream csv(dir / "run/sensors/ugv/wheel_encoders.csv");
+  std::string row;
+  std::getline(csv, row);
+  std::vector<long long> last_fl;
+  while (std::getline(csv, row)) last_fl.push_back(std::stoll(core::SplitFields(row)[2]));
+  ASSERT_EQ(last_fl.size(), 11u);  // 0, 0.05 … 0.5 s
+  std::vector<long long> fl;
+  for (const auto& m : f.messages) {
+    if (f.topics.at(m.channel) != "/ugv/wheel_encoders") continue;
+    EXPECT_EQ(f.schema_names.at(m.channel), "marssim.WheelEncoderSample");
+    fl.push_back(Json::parse(m.data)["counts"]["fl"].get<long long>());
+  }
+  EXPECT_EQ(fl, last_fl);
+  EXPECT_GT(fl.back(), 0);
+}
 
 TEST_F(McapExportTest, EveryRowOfTheRunIsOneMessageAndReadsBack) {
   const std::string run = *dir_ / "run", out = *dir_ / "run.mcap";

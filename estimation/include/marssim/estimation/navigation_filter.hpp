@@ -20,6 +20,10 @@ struct ImuNoiseFigures {
   double bias_wander_time_s = 100.0;
 };
 
+/// Time constant of the low-pass on the specific force in the error dynamics [s]:
+/// long against the IMU's 5 ms samples, short against a vehicle's turns.
+constexpr double kForceSmoothing_s = 0.5;
+
 /// The error state of a loosely coupled INS/aiding filter (Groves 2013, §14.2
 /// in a local tangent plane): δx = x_true − x_estimate for
 ///   δp (0–2) and δv (3–5) in N, ψ (6–8) the attitude error in the IMU's own
@@ -80,10 +84,6 @@ class NavigationFilter {
   Eigen::Vector3d f_U_smoothed_ = Eigen::Vector3d::Zero();
   bool has_f_ = false;
 };
-
-/// Time constant of the low-pass on the specific force in the error dynamics [s]:
-/// long against the IMU's 5 ms samples, short against a vehicle's turns.
-constexpr double kForceSmoothing_s = 0.5;
 
 /// [v×], the matrix of the cross product v × ·.
 Eigen::Matrix3d Skew(const Eigen::Vector3d& v);

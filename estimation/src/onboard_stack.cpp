@@ -78,7 +78,8 @@ bool OnboardStack::AlignedAt(core::Time stamp) const {
   return samples_ > 0 && core::ToSeconds(stamp - first_stamp_) + config_.imu_period_s >= config_.alignment_s;
 }
 
-void OnboardStack::ResetWindow() {
+void OnboardStack::ResetWindow(core::Time start) {
+  window_start_ = start;
   gyro_sum_.setZero();
   force_sum_.setZero();
   gyro_sum2_ = force_sum2_ = 0.0;
@@ -103,8 +104,7 @@ void OnboardStack::OnImu(const comm::ImuSample& m) {
     const double force_spread = std::sqrt(std::max(0.0, force_sum2_ / n - (force_sum_ / n).squaredNorm()) / 3.0);
     const double rate_spread = std::sqrt(std::max(0.0, gyro_sum2_ / n - (gyro_sum_ / n).squaredNorm()) / 3.0);
     if (force_spread > kStillForceSpreadMps2 || rate_spread > kStillRateSpreadRadps) {
-      ResetWindow();
-      window_start_ = m.stamp;
+      ResetWindow(m.stamp);
       return;
     }
     // The levelled start: the body origin where the scene says, heading as it
@@ -125,8 +125,7 @@ void OnboardStack::OnImu(const comm::ImuSample& m) {
     prior.gyro_bias = mean_w - C_NU.transpose() * gravity_.w_IN_N();
     NavigationFilter filter(gravity_, config_.imu, prior.state, prior.covariance, config_.baro_bias_walk, prior.gyro_bias);
     fusion_ = std::make_unique<DelayedFusion>(filter, config_.max_delay);
-    ResetWindow();
-    window_start_ = m.stamp;
+    ResetWindow(m.stamp);
     Emit(m.stamp);
     return;
   }
@@ -135,7 +134,6 @@ void OnboardStack::OnImu(const comm::ImuSample& m) {
     const bool aligning = !AlignedAt(m.stamp);
     const Eigen::Vector3d mean_w = gyro_sum_ / window_samples_;
     const double zaru_sigma = config_.imu.gyro_noise_density / std::sqrt(window_samples_ * tau);
-    const ImuMounting mounting = config_.mounting;
     if (aligning) {
       fusion_->Measure(m.stamp, [mean_w, zaru_sigma](NavigationFilter& f) {
         ZeroVelocity(f, kStillSigmaMps);
@@ -145,13 +143,12 @@ void OnboardStack::OnImu(const comm::ImuSample& m) {
       // The encoders decide (OnWheels) whether this was a stop; they also carry the NHC.
       still_candidate_ = StillCandidate{window_start_, m.stamp, mean_w, zaru_sigma};
     } else if (config_.ground_vehicle) {
-      const StackConfig& c = config_;
-      fusion_->Measure(m.stamp, [mounting, &c](NavigationFilter& f) {
-        BodyVelocity(f, mounting, Eigen::Vector3i(0, 1, 1), Eigen::Vector3d::Zero(), GroundVelocitySigmas(f, c, 0.0));
+      const StackConfig& c = config_;  // the stack owns the fusion that keeps this update
+      fusion_->Measure(m.stamp, [&c](NavigationFilter& f) {
+        BodyVelocity(f, c.mounting, Eigen::Vector3i(0, 1, 1), Eigen::Vector3d::Zero(), GroundVelocitySigmas(f, c, 0.0));
       });
     }
-    ResetWindow();
-    window_start_ = m.stamp;
+    ResetWindow(m.stamp);
   }
   Emit(m.stamp);
 }
@@ -174,7 +171,6 @@ void OnboardStack::OnWheels(const comm::WheelEncoderSample& m) {
     odometry_from_ = m;
     return;
   }
-  const ImuMounting mounting = config_.mounting;
   // A stop: no wheel turned by a count through a whole IMU window, which the
   // skid-steer's locked wheels hold still (they cannot roll, and it cannot turn).
   if (still_candidate_ && m.stamp >= still_candidate_->end) {
@@ -203,10 +199,10 @@ void OnboardStack::OnWheels(const comm::WheelEncoderSample& m) {
   }
   const double speed = travel / dt;
   const double sigma = std::hypot(config_.odometry_sigma_mps, config_.odometry_slip * surface / dt);
-  const StackConfig& c = config_;
+  const StackConfig& c = config_;  // the stack owns the fusion that keeps this update
   // The mean speed over the interval is the speed at its middle (to second order).
-  fusion_->Measure(from.stamp + (m.stamp - from.stamp) / 2, [mounting, speed, sigma, &c](NavigationFilter& f) {
-    BodyVelocity(f, mounting, Eigen::Vector3i(1, 1, 1), Eigen::Vector3d(speed, 0.0, 0.0), GroundVelocitySigmas(f, c, sigma));
+  fusion_->Measure(from.stamp + (m.stamp - from.stamp) / 2, [speed, sigma, &c](NavigationFilter& f) {
+    BodyVelocity(f, c.mounting, Eigen::Vector3i(1, 1, 1), Eigen::Vector3d(speed, 0.0, 0.0), GroundVelocitySigmas(f, c, sigma));
   });
 }
 

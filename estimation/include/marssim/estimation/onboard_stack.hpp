@@ -72,7 +72,8 @@ class OnboardStack : public comm::MessageSink {
   void OnImu(const comm::ImuSample& m);
   void OnBaro(const comm::BaroSample& m);
   void OnWheels(const comm::WheelEncoderSample& m);
-  void ResetWindow();
+  /// Empties the IMU window, which begins anew at `start`.
+  void ResetWindow(core::Time start);
   /// Whether the alignment is over at `stamp` (its time counts from the first IMU sample's interval).
   bool AlignedAt(core::Time stamp) const;
   void Emit(core::Time stamp);

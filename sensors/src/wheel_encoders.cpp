@@ -4,6 +4,7 @@
 #include <string>
 
 #include "marssim/core/error.hpp"
+#include "marssim/core/rotation.hpp"
 
 namespace marssim::sensors {
 
@@ -18,8 +19,7 @@ void WheelEncoderConfig::Validate() const {
 core::Time WheelEncoderConfig::period() const { return core::FromSeconds(1.0 / rate_hz); }
 
 std::int64_t EncoderCount(double angle_rad, std::int32_t counts_per_revolution) {
-  constexpr double kTwoPi = 6.283185307179586476925;
-  return static_cast<std::int64_t>(std::floor(angle_rad * counts_per_revolution / kTwoPi));
+  return static_cast<std::int64_t>(std::floor(angle_rad * counts_per_revolution / (2.0 * core::kPi)));
 }
 
 comm::WheelEncoderSample LatchEncoders(const WheelEncoderConfig& config, const std::array<double, 4>& angle_rad,

@@ -3,11 +3,32 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "marssim/core/parallel.hpp"
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
+
 namespace marssim::terrain {
+
+void AdviseHugePages(void* p, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::size_t kHugePage = std::size_t{1} << 21;
+  if (bytes < kHugePage) return;  // too small to hold one
+  // madvise takes whole pages: the buffer's range, shrunk to page boundaries.
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + page - 1) / page * page;
+  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) / page * page;
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice: failure is harmless
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
 
 HeightGrid::HeightGrid(int width, int height, GridGeoref georef, double datum_m)
     : width_(width), height_(height), georef_(std::move(georef)), datum_m_(datum_m) {

@@ -17,7 +17,11 @@ void RayBatch::Resize(std::size_t n) {
 RayScene::RayScene(const HeightGrid& grid, const core::MapFrame& frame,
                    const std::vector<TriangleMesh>& meshes_M)
     : frame_(frame) {
-  device_ = rtcNewDevice(nullptr);
+  // One build thread per commit: a terrain tile is built by the thread whose
+  // ray first reaches it, or by BuildAllTiles on every core, and a commit's own
+  // worker pool on top of those threads only contends with them (all 6 241
+  // tiles of a 20 001² DEM: 33.4 and 31.5 s, against 39.6 and 35.0 s).
+  device_ = rtcNewDevice("threads=1");
   if (!device_) throw core::InputError("Embree device could not be created");
   scene_ = rtcNewScene(device_);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);

@@ -15,18 +15,29 @@ struct MapRect {
   double west_m, south_m, east_m, north_m;
 };
 
-/// An allocator whose elements start uninitialised: a DEM's buffer of hundreds
-/// of millions of posts is written in full by its loader, so zero-filling it
-/// first would only double the memory traffic.
+/// Asks the kernel to back [p, p + bytes) with transparent huge pages (2 MB)
+/// where it can; a no-op where the platform has no such advice.
+void AdviseHugePages(void* p, std::size_t bytes);
+
+/// The allocator of a grid's posts. Elements start uninitialised: a DEM's
+/// buffer of hundreds of millions of posts is written in full by its loader, so
+/// zero-filling it first would only double the memory traffic. The buffer is
+/// advised onto huge pages: first touching 1.6 GB in 4 KB pages was half of
+/// loading a 20 001² DEM on this project's virtual machines (README).
 template <typename T>
-struct UninitialisedAllocator : std::allocator<T> {
+struct HeightBufferAllocator : std::allocator<T> {
   template <typename U>
   struct rebind {
-    using other = UninitialisedAllocator<U>;
+    using other = HeightBufferAllocator<U>;
   };
-  UninitialisedAllocator() = default;
+  HeightBufferAllocator() = default;
   template <typename U>
-  UninitialisedAllocator(const UninitialisedAllocator<U>&) noexcept {}
+  HeightBufferAllocator(const HeightBufferAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    T* p = std::allocator<T>::allocate(n);
+    AdviseHugePages(p, n * sizeof(T));
+    return p;
+  }
   template <typename U>
   void construct(U* p) noexcept {
     ::new (static_cast<void*>(p)) U;  // default-initialise: no write
@@ -38,7 +49,7 @@ struct UninitialisedAllocator : std::allocator<T> {
 };
 
 /// A grid's one buffer of posts (floats relative to its datum; NaN for holes).
-using HeightBuffer = std::vector<float, UninitialisedAllocator<float>>;
+using HeightBuffer = std::vector<float, HeightBufferAllocator<float>>;
 
 /// Georeferencing of a north-up DEM, by post centres (a post's value sits at its
 /// pixel centre). Row j = 0 is the southernmost row, column i = 0 the westernmost.

@@ -197,7 +197,10 @@ void Simulation::State::StepTo(Time t) {
   const bool complete = t >= core::FromSeconds(w.config.duration_s);
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
     inertial[v].EmitUntil(motion.truth(v), complete, t, clocks[v], *outboxes[v]);
-    if (encoders[v]) encoders[v]->EmitUntil(motion.wheel_angles(v), complete, t, clocks[v], *outboxes[v]);
+    if (encoders[v]) {
+      encoders[v]->EmitUntil(motion.wheel_angles(v), complete, t, clocks[v], *outboxes[v]);
+      motion.DropWheelAnglesBefore(v, encoders[v]->emitted_until());
+    }
   }
   timer.Lap("inertial sensors");
 }

@@ -4,12 +4,14 @@ namespace marssim::app {
 
 VehicleMotion::VehicleMotion(const World& w) : w_(w), end_(core::FromSeconds(w.config.duration_s)) {
   std::vector<vehicles::VehicleSpec> specs;
+  std::vector<bool> wheel_angles_of;  // per fleet member: only wheel encoders read them
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
     const VehicleModel& m = w.vehicles[v];
     if (m.mission) {
       fleet_index_.push_back(specs.size());
       fleet_vehicle_.push_back(v);
       specs.push_back(*m.mission);
+      wheel_angles_of.push_back(m.wheel_encoders.has_value());
       scripted_.emplace_back(std::vector<vehicles::Waypoint>{vehicles::Waypoint{}});
     } else {
       fleet_index_.push_back(kNone);
@@ -19,7 +21,7 @@ VehicleMotion::VehicleMotion(const World& w) : w_(w), end_(core::FromSeconds(w.c
   if (specs.empty()) return;
   physics_ = std::make_unique<vehicles::PhysicsWorld>(*w.grid, w.frame, *w.planet, w.meshes_M);
   fleet_ = std::make_unique<vehicles::Fleet>(*physics_, std::move(specs), w.config.physics_rate_hz);
-  log_ = std::make_unique<vehicles::FleetLog>(*fleet_, end_);
+  log_ = std::make_unique<vehicles::FleetLog>(*fleet_, end_, std::move(wheel_angles_of));
 }
 
 VehicleMotion::~VehicleMotion() = default;

@@ -25,8 +25,11 @@ class VehicleMotion {
   /// For a vehicle with a mission: its wheel or rotor states and mission figures so far.
   const vehicles::StateLog& states(std::size_t v) const { return log_->states(fleet_index_[v]); }
   vehicles::MissionFigures figures(std::size_t v) const { return fleet_->Figures(fleet_index_[v]); }
-  /// For a UGV with a mission: its wheel angles so far, at every physics step.
+  /// For a UGV with a mission and wheel encoders: its wheel angles at every
+  /// physics step, from the last one at or before the time given to
+  /// DropWheelAnglesBefore.
   const vehicles::WheelAngleLog& wheel_angles(std::size_t v) const { return log_->wheel_angles(fleet_index_[v]); }
+  void DropWheelAnglesBefore(std::size_t v, core::Time t) { log_->DropWheelAnglesBefore(fleet_index_[v], t); }
   /// Faults so far: the scripted routes' first, then the fleet's by vehicle.
   std::vector<Fault> faults() const;
 

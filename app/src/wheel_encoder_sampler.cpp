@@ -8,11 +8,13 @@ WheelEncoderSampler::WheelEncoderSampler(const sensors::WheelEncoderConfig& conf
     : config_(config), end_(end) {}
 
 std::array<double, 4> WheelEncoderSampler::AnglesAt(const vehicles::WheelAngleLog& log, core::Time t) {
-  while (cursor_ + 1 < log.t.size() && log.t[cursor_ + 1] <= t) ++cursor_;
-  if (cursor_ + 1 >= log.t.size() || t <= log.t[cursor_]) return log.angle_rad[cursor_];
-  const double s = static_cast<double>(t - log.t[cursor_]) / static_cast<double>(log.t[cursor_ + 1] - log.t[cursor_]);
+  // The last step at or before t (the first if t precedes them all); the log is a few steps long.
+  const auto after = std::upper_bound(log.t.begin(), log.t.end(), t);
+  const std::size_t k = after == log.t.begin() ? 0 : static_cast<std::size_t>(after - log.t.begin()) - 1;
+  if (k + 1 >= log.t.size() || t <= log.t[k]) return log.angle_rad[k];
+  const double s = static_cast<double>(t - log.t[k]) / static_cast<double>(log.t[k + 1] - log.t[k]);
   std::array<double, 4> a{};
-  for (int w = 0; w < 4; ++w) a[w] = (1.0 - s) * log.angle_rad[cursor_][w] + s * log.angle_rad[cursor_ + 1][w];
+  for (int w = 0; w < 4; ++w) a[w] = (1.0 - s) * log.angle_rad[k][w] + s * log.angle_rad[k + 1][w];
   return a;
 }
 

@@ -21,11 +21,10 @@ class WheelEncoderSampler {
   core::Time emitted_until() const { return next_; }
 
  private:
-  std::array<double, 4> AnglesAt(const vehicles::WheelAngleLog& log, core::Time t);
+  static std::array<double, 4> AnglesAt(const vehicles::WheelAngleLog& log, core::Time t);
 
   sensors::WheelEncoderConfig config_;
   core::Time end_, next_ = 0;
-  std::size_t cursor_ = 0;  // log step at or before next_
 };
 
 }  // namespace marssim::app

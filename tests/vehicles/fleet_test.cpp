@@ -234,3 +234,38 @@ TEST(Ugv, BadParametersNameTheVehicle) {
 }
 
 }  // namespace marssim::vehicles
+
+namespace marssim::vehicles {
+
+// Wheel angles are what a UGV's encoders read: logged for the UGVs that ask
+// only, and only from the step their reader still needs.
+TEST(FleetLog, LogsWheelAnglesForTheUgvsThatAskOnlyAsFarBackAsTheirReaderNeeds) {
+  Scene s(TiltedPlane(0.0, 0.0), core::Mars());
+  VehicleSpec a = ParkedUgv(), b = ParkedUgv();
+  a.name = "a";
+  b.name = "b";
+  a.mission = {MissionWaypoint{Eigen::Vector2d(-10, -5), 0.5}, MissionWaypoint{Eigen::Vector2d(10, -5), 0.5}};
+  b.mission = {MissionWaypoint{Eigen::Vector2d(-10, 5), 0.5}, MissionWaypoint{Eigen::Vector2d(10, 5), 0.5}};
+  Fleet fleet(s.world, {a, b}, 200.0);
+  const core::Time end = core::FromSeconds(4.0);
+  FleetLog log(fleet, end, {true, false});
+  while (fleet.time() < end) {
+    fleet.Step();
+    log.Record(fleet);
+    // A reader done with everything before 50 ms ago.
+    log.DropWheelAnglesBefore(0, fleet.time() - core::FromSeconds(0.05));
+  }
+  EXPECT_TRUE(log.wheel_angles(1).t.empty());
+  const WheelAngleLog& wheels = log.wheel_angles(0);
+  // 50 ms at 200 Hz is 10 steps, and the one at or before the reader's time.
+  ASSERT_EQ(wheels.t.size(), 11u);
+  ASSERT_EQ(wheels.angle_rad.size(), wheels.t.size());
+  EXPECT_EQ(wheels.t.front(), end - core::FromSeconds(0.05));
+  EXPECT_EQ(wheels.t.back(), end);
+  EXPECT_GT(wheels.angle_rad.back()[0], 1.0);  // it drove: 4 s at up to 0.5 m/s on wheels of ~0.1 m radius
+  // Dropping before a time between two steps keeps the step before it.
+  log.DropWheelAnglesBefore(0, end - core::FromSeconds(0.0125));
+  EXPECT_EQ(log.wheel_angles(0).t.front(), end - core::FromSeconds(0.015));
+}
+
+}  // namespace marssim::vehicles

@@ -1,6 +1,8 @@
 #include "marssim/vehicles/fleet.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <optional>
 #include <sstream>
 
@@ -168,8 +170,11 @@ MissionFigures Fleet::Figures(std::size_t k) const {
   return {p.cross_track_rms_m(), p.cross_track_max_m(), m.ugv ? m.ugv->energy_j() : m.quad->energy_j(), p.done()};
 }
 
-FleetLog::FleetLog(const Fleet& fleet, core::Time end)
-    : end_(end), state_every_(std::max(1, static_cast<int>(std::lround(fleet.physics_rate_hz() / kStateRateHz)))) {
+FleetLog::FleetLog(const Fleet& fleet, core::Time end, std::vector<bool> wheel_angles_of)
+    : end_(end),
+      state_every_(std::max(1, static_cast<int>(std::lround(fleet.physics_rate_hz() / kStateRateHz)))),
+      wheel_angles_of_(std::move(wheel_angles_of)) {
+  wheel_angles_of_.resize(fleet.size(), false);
   for (std::size_t k = 0; k < fleet.size(); ++k) {
     truth_.emplace_back(std::vector<Waypoint>{{fleet.time(), fleet.X_NB(k)}});
     states_.push_back({fleet.state_header(k), {}});
@@ -184,7 +189,8 @@ void FleetLog::Record(const Fleet& fleet) {
   for (std::size_t k = 0; k < fleet.size(); ++k) {
     if (t > truth_[k].end_time()) truth_[k].Append({t, fleet.X_NB(k)});
     WheelAngleLog& wheels = wheel_angles_[k];
-    if (const auto angles = fleet.WheelAngles(k); angles && (wheels.t.empty() || t > wheels.t.back())) {
+    const auto angles = wheel_angles_of_[k] ? fleet.WheelAngles(k) : std::nullopt;
+    if (angles && (wheels.t.empty() || t > wheels.t.back())) {
       wheels.t.push_back(t);
       wheels.angle_rad.push_back(*angles);
     }
@@ -195,6 +201,15 @@ void FleetLog::Record(const Fleet& fleet) {
     states_[k].rows.push_back(std::move(row));
   }
   ++steps_;
+}
+
+void FleetLog::DropWheelAnglesBefore(std::size_t k, core::Time t) {
+  WheelAngleLog& log = wheel_angles_.at(k);
+  // The first entry after t, less one: the last at or before t stays.
+  const auto after = std::upper_bound(log.t.begin(), log.t.end(), t);
+  const auto drop = std::max<std::ptrdiff_t>(0, std::distance(log.t.begin(), after) - 1);
+  log.t.erase(log.t.begin(), log.t.begin() + drop);
+  log.angle_rad.erase(log.angle_rad.begin(), log.angle_rad.begin() + drop);
 }
 
 std::vector<VehicleRun> SimulateMissions(PhysicsWorld& world, const std::vector<VehicleSpec>& specs, double duration_s,

@@ -87,24 +87,33 @@ struct StateLog {
   std::vector<std::vector<double>> rows;   // t_s, then the columns
 };
 
-/// A UGV's wheel angles at every physics step, for its wheel encoders.
+/// A UGV's wheel angles at every physics step, for its wheel encoders, from
+/// the earliest step its reader still needs.
 struct WheelAngleLog {
   std::vector<core::Time> t;
   std::vector<std::array<double, 4>> angle_rad;  // FL, FR, RL, RR
 };
 
 /// What a fleet did, recorded at every physics step: each member's truth X_NB
-/// (body forward-right-down, in N) and wheel angles (UGV), and its states at 100 Hz.
+/// (body forward-right-down, in N) and, for the UGVs that ask, wheel angles;
+/// and each member's states at 100 Hz.
 class FleetLog {
  public:
   /// Records the fleet's start; times past `end` are never recorded (a last
-  /// step past an end that is no whole number of steps).
-  FleetLog(const Fleet& fleet, core::Time end);
+  /// step past an end that is no whole number of steps). Wheel angles are
+  /// recorded for the UGVs k with `wheel_angles_of[k]` (none when it is empty):
+  /// only wheel encoders read them.
+  FleetLog(const Fleet& fleet, core::Time end, std::vector<bool> wheel_angles_of = {});
   /// Records the fleet's state now: call after each Step.
   void Record(const Fleet& fleet);
   const Trajectory& truth(std::size_t k) const { return truth_.at(k); }
   const StateLog& states(std::size_t k) const { return states_.at(k); }
   const WheelAngleLog& wheel_angles(std::size_t k) const { return wheel_angles_.at(k); }
+  /// Forgets member k's wheel angles before t but the last one at or before it,
+  /// which an angle at t is interpolated from. A reader that is done with every
+  /// time before t calls it, so the log stays a few steps long however long the
+  /// run (at every physics step it would grow by 72 MB per UGV-hour).
+  void DropWheelAnglesBefore(std::size_t k, core::Time t);
 
  private:
   core::Time end_;
@@ -112,6 +121,7 @@ class FleetLog {
   std::int64_t steps_ = 0;
   std::vector<Trajectory> truth_;
   std::vector<StateLog> states_;
+  std::vector<bool> wheel_angles_of_;
   std::vector<WheelAngleLog> wheel_angles_;
 };
 

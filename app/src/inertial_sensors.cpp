@@ -63,22 +63,15 @@ bool VehicleKinematics::IsFinal(Time t) const {
 }
 
 sensors::ImuKinematics VehicleKinematics::At(Time t) const {
+  const auto [k, s] = core::BracketTime(samples_, t, [](const Sample& sample) { return sample.t; });
+  const Sample& a = samples_[k];
   sensors::ImuKinematics q;
-  if (t <= samples_.front().t || samples_.size() == 1) {
-    q.w_IB_B = samples_.front().w_IB_B;
-    q.f_U_B = samples_.front().f_U_B;
+  if (s == 0.0) {
+    q.w_IB_B = a.w_IB_B;
+    q.f_U_B = a.f_U_B;
     return q;
   }
-  if (t >= samples_.back().t) {
-    q.w_IB_B = samples_.back().w_IB_B;
-    q.f_U_B = samples_.back().f_U_B;
-    return q;
-  }
-  const auto next = std::upper_bound(samples_.begin(), samples_.end(), t,
-                                     [](Time v, const Sample& s) { return v < s.t; });
-  const Sample& b = *next;
-  const Sample& a = *(next - 1);
-  const double s = static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t);
+  const Sample& b = samples_[k + 1];
   q.w_IB_B = (1 - s) * a.w_IB_B + s * b.w_IB_B;
   q.f_U_B = (1 - s) * a.f_U_B + s * b.f_U_B;
   return q;

@@ -8,11 +8,8 @@ WheelEncoderSampler::WheelEncoderSampler(const sensors::WheelEncoderConfig& conf
     : config_(config), end_(end) {}
 
 std::array<double, 4> WheelEncoderSampler::AnglesAt(const vehicles::WheelAngleLog& log, core::Time t) {
-  // The last step at or before t (the first if t precedes them all); the log is a few steps long.
-  const auto after = std::upper_bound(log.t.begin(), log.t.end(), t);
-  const std::size_t k = after == log.t.begin() ? 0 : static_cast<std::size_t>(after - log.t.begin()) - 1;
-  if (k + 1 >= log.t.size() || t <= log.t[k]) return log.angle_rad[k];
-  const double s = static_cast<double>(t - log.t[k]) / static_cast<double>(log.t[k + 1] - log.t[k]);
+  const auto [k, s] = core::BracketTime(log.t, t, [](core::Time step) { return step; });
+  if (s == 0.0) return log.angle_rad[k];
   std::array<double, 4> a{};
   for (int w = 0; w < 4; ++w) a[w] = (1.0 - s) * log.angle_rad[k][w] + s * log.angle_rad[k + 1][w];
   return a;

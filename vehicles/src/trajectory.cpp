@@ -1,6 +1,5 @@
 #include "marssim/vehicles/trajectory.hpp"
 
-#include <algorithm>
 #include <stdexcept>
 
 #include "marssim/core/error.hpp"
@@ -24,14 +23,11 @@ void Trajectory::Append(const Waypoint& w) {
 }
 
 Eigen::Isometry3d Trajectory::X_NB(core::Time t) const {
-  if (t <= waypoints_.front().t) return waypoints_.front().X_NB;
-  if (t >= waypoints_.back().t) return waypoints_.back().X_NB;
-  const auto next = std::upper_bound(waypoints_.begin(), waypoints_.end(), t,
-                                     [](core::Time value, const Waypoint& w) { return value < w.t; });
-  const Waypoint& b = *next;
-  const Waypoint& a = *(next - 1);
-  const double s = static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t);
-  return core::Interpolate(a.X_NB, b.X_NB, s);
+  if (t <= waypoints_.front().t || t >= waypoints_.back().t) {
+    return (t <= waypoints_.front().t ? waypoints_.front() : waypoints_.back()).X_NB;
+  }
+  const auto [a, s] = core::BracketTime(waypoints_, t, [](const Waypoint& w) { return w.t; });
+  return core::Interpolate(waypoints_[a].X_NB, waypoints_[a + 1].X_NB, s);
 }
 
 double Trajectory::PathLength() const {

@@ -4,6 +4,8 @@
 // hardware that moves along it).
 #include <Eigen/Geometry>
 
+#include "marssim/core/rotation.hpp"
+
 namespace marssim::comm {
 
 /// A fixed mount X_BL, or a turret: its base frame T0 sits at X_BT0 on the
@@ -15,7 +17,7 @@ struct LaserMountGeometry {
   Eigen::Isometry3d X_BL = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d X_BT0 = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d X_TL = Eigen::Isometry3d::Identity();
-  double encoder_resolution_rad = 0.1 * 3.14159265358979323846 / 180.0;
+  double encoder_resolution_rad = core::DegToRad(0.1);
 
   static LaserMountGeometry Fixed(const Eigen::Isometry3d& X_BL);
   /// X_BL with the turret at `angle_rad`: X_BT0·Rz(angle)·X_TL (a fixed mount ignores it).

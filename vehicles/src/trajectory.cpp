@@ -23,10 +23,9 @@ void Trajectory::Append(const Waypoint& w) {
 }
 
 Eigen::Isometry3d Trajectory::X_NB(core::Time t) const {
-  if (t <= waypoints_.front().t || t >= waypoints_.back().t) {
-    return (t <= waypoints_.front().t ? waypoints_.front() : waypoints_.back()).X_NB;
-  }
   const auto [a, s] = core::BracketTime(waypoints_, t, [](const Waypoint& w) { return w.t; });
+  // Inside, interpolate even on a waypoint (s = 0): its pose then comes out as before.
+  if (t <= waypoints_.front().t || t >= waypoints_.back().t) return waypoints_[a].X_NB;
   return core::Interpolate(waypoints_[a].X_NB, waypoints_[a + 1].X_NB, s);
 }
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <optional>
 #include <sstream>
 
@@ -205,9 +204,9 @@ void FleetLog::Record(const Fleet& fleet) {
 
 void FleetLog::DropWheelAnglesBefore(std::size_t k, core::Time t) {
   WheelAngleLog& log = wheel_angles_.at(k);
-  // The first entry after t, less one: the last at or before t stays.
-  const auto after = std::upper_bound(log.t.begin(), log.t.end(), t);
-  const auto drop = std::max<std::ptrdiff_t>(0, std::distance(log.t.begin(), after) - 1);
+  if (log.t.empty()) return;
+  // Everything before the last step at or before t.
+  const auto drop = static_cast<std::ptrdiff_t>(core::BracketTime(log.t, t, [](core::Time step) { return step; }).a);
   log.t.erase(log.t.begin(), log.t.begin() + drop);
   log.angle_rad.erase(log.angle_rad.begin(), log.angle_rad.begin() + drop);
 }

@@ -27,16 +27,19 @@ AlignmentPrior CoarseAlignment(const Eigen::Vector3d& w, const Eigen::Vector3d& 
   P.block<3, 3>(F::kVelocity, F::kVelocity) = std::pow(u.velocity_mps, 2) * Eigen::Matrix3d::Identity();
   const double ba = imu.accel_turn_on_bias;
   out.gyro_bias = w - C_NU.transpose() * gravity.w_IN_N();
+  out.accel_bias = (f.norm() - g) * f.normalized();
   // The mean rate's noise, and the planet's rotation seen through the heading's σ.
   const double bg = std::hypot(imu.gyro_noise_density / std::sqrt(averaging_s), gravity.w_IN_N().norm() * u.heading_rad);
   P.block<3, 3>(F::kGyroBias, F::kGyroBias) = bg * bg * Eigen::Matrix3d::Identity();
   const Eigen::Matrix3d P_b = ba * ba * Eigen::Matrix3d::Identity();
   P.block<3, 3>(F::kAccelBias, F::kAccelBias) = P_b;
   // The level the biased accelerometers define: C_estimate·(f + b_a) ∥ C_true·f
-  // makes ψ × f = b_a⊥, so ψ⊥ = A·δb_a with A = [f_U×]/|f|² (ψ in U); about
-  // f itself (the heading) the scene's σ.
+  // makes ψ × f = b_a⊥ for the true force f (of size g), so ψ⊥ = A·δb_a with
+  // A = [f̂_U×]/g (ψ in U): the filter's null space at rest, [f×]·ψ + δb_a = 0,
+  // for the bias-corrected force it propagates with. About f itself (the
+  // heading) the scene's σ.
   const Eigen::Vector3d f_hat = f.normalized();
-  const Eigen::Matrix3d A = Skew(f) / f.squaredNorm();
+  const Eigen::Matrix3d A = Skew(f_hat) / g;
   const double level_noise = imu.accel_noise_density / (g * std::sqrt(averaging_s));
   const Eigen::Matrix3d along = f_hat * f_hat.transpose();
   P.block<3, 3>(F::kAttitude, F::kAttitude) = A * P_b * A.transpose() +

@@ -2,7 +2,6 @@
 
 #include <Eigen/Cholesky>
 
-#include <algorithm>
 
 namespace marssim::estimation {
 namespace {
@@ -30,8 +29,18 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
 
 NavigationFilter::NavigationFilter(const core::LocalGravity& gravity, const ImuNoiseFigures& imu,
                                    const InertialState& initial, const Covariance& P0, double baro_bias_walk,
-                                   const Eigen::Vector3d& initial_gyro_bias)
-    : ins_(gravity, initial), imu_(imu), baro_bias_walk_(baro_bias_walk), P_(P0), b_g_(initial_gyro_bias) {}
+                                   const Eigen::Vector3d& initial_gyro_bias, const Eigen::Vector3d& initial_accel_bias)
+    : ins_(gravity, initial),
+      imu_(imu),
+      baro_bias_walk_(baro_bias_walk),
+      P_(P0),
+      b_g_(initial_gyro_bias),
+      b_a_(initial_accel_bias) {}
+
+void NavigationFilter::Still(const Eigen::Vector3d& mean_f_U) {
+  if (!still_) still_force_U_ = mean_f_U - b_a_;
+  still_ = true;
+}
 
 void NavigationFilter::Propagate(const ImuIncrement& raw) {
   const double tau = raw.dt_s;
@@ -45,20 +54,23 @@ void NavigationFilter::Propagate(const ImuIncrement& raw) {
   ins_.Propagate(corrected);
 
   const Eigen::Vector3d& w_IN = ins_.gravity().w_IN_N();
-  // The specific force in the attitude-error coupling is the raw reading,
-  // low-passed: any change of it is, to the filter, a motion that tells tilt
-  // from accelerometer bias. The sample's white noise, or the bias estimate
-  // moving, would so give a still vehicle a spurious observability, and the
-  // filter would come to believe in a tilt it cannot see (Huang et al. 2010's
-  // inconsistency; the raw reading is a first-estimate Jacobian for b_a).
-  const Eigen::Vector3d f_raw = raw.dv_mps / tau;
-  f_U_smoothed_ = has_f_ ? (f_U_smoothed_ + std::min(1.0, tau / kForceSmoothing_s) * (f_raw - f_U_smoothed_)).eval() : f_raw;
-  has_f_ = true;
+  // The specific force in the attitude-error coupling. At rest only
+  // [f_U×]·ψ + δb_a is observable, and the filter must keep that null space
+  // still: were f_U to follow the sample noise, the lag of a low-pass behind a
+  // braking vehicle, or the bias estimate as zero-velocity updates move it, the
+  // null space would turn with every step and the filter would come to believe
+  // it sees the tilt (and through it the heading) apart from the bias (Huang,
+  // Mourikis & Roumeliotis 2010: hold the linearisation point, a first-estimate
+  // Jacobian). So while still the coupling keeps the force the stop began with.
+  // In motion the bias-corrected sample is the best linearisation point; a
+  // coupling that kept the whole turn-on bias (16 mg, 4 % of Mars' g) would read
+  // a wrong tilt out of every lateral-velocity aid, and the roll runs away.
+  const Eigen::Vector3d f_coupling = still_ ? still_force_U_ : f_U_;
   Covariance F = Covariance::Zero();
   F.block<3, 3>(kPosition, kVelocity) = Block3::Identity();
   F.block<3, 3>(kVelocity, kPosition) = GravityGradient(ins_.gravity(), p);
   F.block<3, 3>(kVelocity, kVelocity) = -2.0 * Skew(w_IN);
-  F.block<3, 3>(kVelocity, kAttitude) = -C_NU * Skew(f_U_smoothed_);
+  F.block<3, 3>(kVelocity, kAttitude) = -C_NU * Skew(f_coupling);
   F.block<3, 3>(kVelocity, kAccelBias) = -C_NU;
   F.block<3, 3>(kAttitude, kAttitude) = -Skew(w_U_);
   F.block<3, 3>(kAttitude, kGyroBias) = -Block3::Identity();

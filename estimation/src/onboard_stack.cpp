@@ -123,7 +123,7 @@ void OnboardStack::OnImu(const comm::ImuSample& m) {
     prior.state.q_NU = Eigen::Quaterniond(C_NU);
     prior.state.p_OU_N = config_.start_p_OB_N + C_NU * R_BU.transpose() * config_.mounting.X_BU.translation();
     prior.gyro_bias = mean_w - C_NU.transpose() * gravity_.w_IN_N();
-    NavigationFilter filter(gravity_, config_.imu, prior.state, prior.covariance, config_.baro_bias_walk, prior.gyro_bias);
+    NavigationFilter filter(gravity_, config_.imu, prior.state, prior.covariance, config_.baro_bias_walk, prior.gyro_bias, prior.accel_bias);
     fusion_ = std::make_unique<DelayedFusion>(filter, config_.max_delay);
     ResetWindow(m.stamp);
     Emit(m.stamp);
@@ -132,19 +132,23 @@ void OnboardStack::OnImu(const comm::ImuSample& m) {
   fusion_->Propagate(m.stamp, {m.gyro_radps * tau, m.accel_mps2 * tau, tau});
   if (window_samples_ * tau + 0.5 * tau >= kAidPeriodS) {
     const bool aligning = !AlignedAt(m.stamp);
-    const Eigen::Vector3d mean_w = gyro_sum_ / window_samples_;
+    const Eigen::Vector3d mean_w = gyro_sum_ / window_samples_, mean_f = force_sum_ / window_samples_;
     const double zaru_sigma = config_.imu.gyro_noise_density / std::sqrt(window_samples_ * tau);
     if (aligning) {
-      fusion_->Measure(m.stamp, [mean_w, zaru_sigma](NavigationFilter& f) {
+      fusion_->Measure(m.stamp, [mean_w, mean_f, zaru_sigma](NavigationFilter& f) {
+        f.Still(mean_f);
         ZeroVelocity(f, kStillSigmaMps);
         ZeroAngularRate(f, mean_w, zaru_sigma);
       });
     } else if (config_.wheels) {
       // The encoders decide (OnWheels) whether this was a stop; they also carry the NHC.
-      still_candidate_ = StillCandidate{window_start_, m.stamp, mean_w, zaru_sigma};
-    } else if (config_.ground_vehicle) {
+      still_candidate_ = StillCandidate{window_start_, m.stamp, mean_w, mean_f, zaru_sigma};
+    } else {
+      // Without encoders nothing tells a stop: the vehicle is taken to move.
       const StackConfig& c = config_;  // the stack owns the fusion that keeps this update
       fusion_->Measure(m.stamp, [&c](NavigationFilter& f) {
+        f.Moving();
+        if (!c.ground_vehicle) return;
         BodyVelocity(f, c.mounting, Eigen::Vector3i(0, 1, 1), Eigen::Vector3d::Zero(), GroundVelocitySigmas(f, c, 0.0));
       });
     }
@@ -177,6 +181,7 @@ void OnboardStack::OnWheels(const comm::WheelEncoderSample& m) {
     if (wheels_moved_ <= still_candidate_->start) {
       const StillCandidate c = *still_candidate_;
       fusion_->Measure(c.end, [c](NavigationFilter& f) {
+        f.Still(c.mean_force_U);
         ZeroVelocity(f, kStillSigmaMps);
         ZeroAngularRate(f, c.mean_gyro_U, c.zaru_sigma);
       });
@@ -202,6 +207,7 @@ void OnboardStack::OnWheels(const comm::WheelEncoderSample& m) {
   const StackConfig& c = config_;  // the stack owns the fusion that keeps this update
   // The mean speed over the interval is the speed at its middle (to second order).
   fusion_->Measure(from.stamp + (m.stamp - from.stamp) / 2, [speed, sigma, &c](NavigationFilter& f) {
+    f.Moving();
     BodyVelocity(f, c.mounting, Eigen::Vector3i(1, 1, 1), Eigen::Vector3d(speed, 0.0, 0.0), GroundVelocitySigmas(f, c, sigma));
   });
 }

@@ -1,11 +1,14 @@
 // A vehicle's stack is built from what its designers know: the datasheets, the
 // mounts, the wheels and the start pose its scene gives, the one the fleet
-// starts it in.
+// starts it in; and with an ADIS16488's errors it navigates the drive scene.
 #include "onboard_navigation.hpp"
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
+#include <cstdio>
 
 #include "marssim/app/runner.hpp"
 #include "marssim/app/scene_config.hpp"
@@ -50,6 +53,26 @@ vehicles:
   // The start pose is the one the fleet starts the rover in (read here as an evaluator would).
   Simulation sim(w, "", false);
   EXPECT_LT((sim.truth(0).X_NB(0).translation() - c.start_p_OB_N).norm(), 0.01);
+}
+
+// The drive scene with the ADIS16488's turn-on biases: the levelled tilt is off
+// by b/g (2.4° per axis, 1σ, on Mars), and nothing in a straight 19 m drive can
+// see it. The filter must carry that, not run away with it: a coupling that kept
+// the whole accelerometer bias in the specific force let roll and bias feed each
+// other until the estimate turned over (tens of metres and degrees off).
+TEST(OnboardNavigation, AnAdis16488OnTheDriveSceneCarriesItsTiltWithoutRunningAway) {
+  SceneConfig scene = LoadScene(marssim::testing::SourceDir() + "/scenes/ugv_navigation_drive.yaml");
+  for (const std::uint64_t seed : {201u, 202u, 203u}) {
+    marssim::testing::TempDir dir;
+    scene.seed = seed;
+    const World world = BuildWorld(scene);
+    Simulation(world, dir / "run", false).WriteOutputs();
+    const auto summary = nlohmann::json::parse(marssim::testing::ReadFile(dir / "run/summary.json"));
+    const auto& nav = summary["vehicles"][0]["navigation"];
+    std::printf("seed %llu: %s\n", static_cast<unsigned long long>(seed), nav.dump().c_str());
+    EXPECT_LT(nav["final_error_percent_of_distance"].get<double>(), 5.0) << seed;
+    EXPECT_LT(nav["attitude_rms_deg"].get<double>(), 8.0) << seed;
+  }
 }
 
 }  // namespace marssim::app

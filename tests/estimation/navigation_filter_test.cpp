@@ -55,7 +55,8 @@ TEST(NavigationFilter, StaticAlignmentFindsTheGyroBiasesAndOwnsTheTiltItCannotSe
     InitialUncertainty u;
     u.heading_rad = 2.0 * kDeg;
     const AlignmentPrior prior = CoarseAlignment(w_mean, f_mean, 1.0, 0.5 + 1.0 * kDeg, Eigen::Vector3d::Zero(), u, fig, gravity);
-    NavigationFilter filter(gravity, fig, prior.state, prior.covariance, 0.0, prior.gyro_bias);
+    NavigationFilter filter(gravity, fig, prior.state, prior.covariance, 0.0, prior.gyro_bias, prior.accel_bias);
+    filter.Still(f_mean);
     Eigen::Vector3d gyro_sum = Eigen::Vector3d::Zero();
     for (int k = 1; k <= 200 * 120; ++k) {
       const ImuIncrement raw = imu.Corrupt(ideal);
@@ -131,7 +132,7 @@ TEST(NavigationFilter, NonHolonomicConstraintsAndOdometryHoldTheDriveToAPercent)
     Eigen::Vector3d p0 = drive.p_OU_N(k * tau);
     for (int i = 0; i < 3; ++i) p0[i] += u.position_m[i] * odometry_noise.Normal();
     const AlignmentPrior prior = CoarseAlignment(w_mean, f_mean, 1.0, heading, p0, u, fig, gravity);
-    NavigationFilter filter(gravity, fig, prior.state, prior.covariance, 0.0, prior.gyro_bias);
+    NavigationFilter filter(gravity, fig, prior.state, prior.covariance, 0.0, prior.gyro_bias, prior.accel_bias);
     Eigen::Vector3d gyro_sum = Eigen::Vector3d::Zero();
     double nees_sum = 0.0;
     int epochs = 0;
@@ -143,9 +144,11 @@ TEST(NavigationFilter, NonHolonomicConstraintsAndOdometryHoldTheDriveToAPercent)
       gyro_sum += raw.dtheta_rad / tau;
       if ((k + 1) % 20 != 0) continue;
       if (t <= 20.0) {
+        filter.Still(f_mean);
         ZeroVelocity(filter, 0.001);
         ZeroAngularRate(filter, gyro_sum / 20.0, fig.gyro_noise_density / std::sqrt(0.1));
       } else {
+        filter.Moving();
         BodyVelocity(filter, ImuMounting{}, Eigen::Vector3i(1, 1, 1),
                      Eigen::Vector3d(speed(t) + 0.01 * odometry_noise.Normal(), 0, 0), Eigen::Vector3d(0.01, 0.02, 0.02));
       }

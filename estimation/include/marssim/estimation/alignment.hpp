@@ -19,6 +19,7 @@ struct InitialUncertainty {
 struct AlignmentPrior {
   InertialState state;
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();
   NavigationFilter::Covariance covariance;
 };
 
@@ -33,7 +34,10 @@ struct AlignmentPrior {
 /// b_a offsets the levelled attitude by exactly b/g: the tilt error is
 /// ψ⊥ = [f_U×]·δb_a/|f|² (ψ in U, NavigationFilter), so the covariance carries
 /// that correlation (plus the levelling's own noise, VRW/(g·√T)); only a turn
-/// can separate tilt from bias.
+/// can separate tilt from bias. The bias along f̄ is seen at once, as the mean
+/// force's excess over the gravity model: b_a = (|f̄| − g)·f̄/|f̄| (to second
+/// order in the tilt), so the filter starts with the specific force it couples
+/// the attitude error through (NavigationFilter::Propagate) already right in size.
 AlignmentPrior CoarseAlignment(const Eigen::Vector3d& mean_w_U, const Eigen::Vector3d& mean_f_U, double averaging_s,
                                double heading_rad,
                                const Eigen::Vector3d& p_OU_N, const InitialUncertainty& u, const ImuNoiseFigures& imu,

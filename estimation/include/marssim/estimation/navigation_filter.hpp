@@ -20,10 +20,6 @@ struct ImuNoiseFigures {
   double bias_wander_time_s = 100.0;
 };
 
-/// Time constant of the low-pass on the specific force in the error dynamics [s]:
-/// long against the IMU's 5 ms samples, short against a vehicle's turns.
-constexpr double kForceSmoothing_s = 0.5;
-
 /// The error state of a loosely coupled INS/aiding filter (Groves 2013, §14.2
 /// in a local tangent plane): δx = x_true − x_estimate for
 ///   δp (0–2) and δv (3–5) in N, ψ (6–8) the attitude error in the IMU's own
@@ -47,13 +43,15 @@ class NavigationFilter {
   /// (weather, temperature; Mars' pressure swings about 1 % a day).
   NavigationFilter(const core::LocalGravity& gravity, const ImuNoiseFigures& imu, const InertialState& initial,
                    const Covariance& initial_covariance, double baro_bias_walk = 0.0,
-                   const Eigen::Vector3d& initial_gyro_bias = Eigen::Vector3d::Zero());
+                   const Eigen::Vector3d& initial_gyro_bias = Eigen::Vector3d::Zero(),
+                   const Eigen::Vector3d& initial_accel_bias = Eigen::Vector3d::Zero());
 
   /// One IMU interval, the raw increments in U: corrected by the estimated biases,
   /// integrated by the INS; the covariance follows the error dynamics
   ///  δṗ = δv, δv̇ = G·δp − 2[ω_IN×]·δv − C_NU·[f_U×]·ψ − C_NU·δb_a, ψ̇ = −[ω_IU×]·ψ − δb_g
   /// (Groves eq. 14.63 to 14.71 with N fixed to the planet and the attitude error
-  /// in U; G = ∂g/∂p; f_U low-passed over kForceSmoothing_s), discretised to second
+  /// in U; G = ∂g/∂p; f_U the bias-corrected reading, or while still the force
+  /// the stop began with — see Still), discretised to second
   /// order in the interval.
   void Propagate(const ImuIncrement& raw);
 
@@ -73,6 +71,13 @@ class NavigationFilter {
   const Eigen::Vector3d& specific_force_U() const { return f_U_; }
   const core::LocalGravity& gravity() const { return ins_.gravity(); }
 
+  /// The vehicle stands still; `mean_f_U` is the raw mean specific force of the
+  /// window that showed it. From the first call of a still spell until Moving(),
+  /// the error dynamics keep that force less the bias estimate of that moment
+  /// (see Propagate); a new filter is moving.
+  void Still(const Eigen::Vector3d& mean_f_U);
+  void Moving() { still_ = false; }
+
  private:
   StrapdownIns ins_;
   ImuNoiseFigures imu_;
@@ -81,8 +86,8 @@ class NavigationFilter {
   Eigen::Vector3d b_g_ = Eigen::Vector3d::Zero(), b_a_ = Eigen::Vector3d::Zero();
   double b_h_ = 0.0;
   Eigen::Vector3d w_U_ = Eigen::Vector3d::Zero(), f_U_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d f_U_smoothed_ = Eigen::Vector3d::Zero();
-  bool has_f_ = false;
+  bool still_ = false;
+  Eigen::Vector3d still_force_U_ = Eigen::Vector3d::Zero();
 };
 
 /// [v×], the matrix of the cross product v × ·.

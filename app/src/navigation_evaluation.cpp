@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 
+#include <algorithm>
 #include <cmath>
 
 #include "marssim/core/rotation.hpp"
@@ -11,6 +12,10 @@ namespace {
 
 // χ²(3)'s 2.5 % and 97.5 % points.
 constexpr double kNeesLow = 0.2158, kNeesHigh = 9.3484;
+constexpr double kTiltBin_m = 1.0;   // the resolution of "the second half of the path"
+constexpr double kRpeStep_m = 0.1;   // the spacing of the poses segments start and end at
+
+double Rms(double sum_sq, std::size_t n) { return n > 0 ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0; }
 
 }  // namespace
 
@@ -50,6 +55,7 @@ void NavigationEvaluator::Score(const Estimate& e) {
   attitude_sq_ += angle * angle;
   last_error_N_ = dp;
   ++epochs_;
+  ScorePath(X_true, e.X_NB);
   const Eigen::LDLT<Eigen::Matrix3d> P(e.P);
   if (P.info() == Eigen::Success && P.isPositive() && (P.vectorD().array() > 0.0).all()) {
     const double nees = dp.dot(P.solve(dp));
@@ -57,6 +63,34 @@ void NavigationEvaluator::Score(const Estimate& e) {
     ++nees_epochs_;
     if (nees >= kNeesLow && nees <= kNeesHigh) ++in_band_;
   }
+}
+
+void NavigationEvaluator::ScorePath(const Eigen::Isometry3d& X_true, const Eigen::Isometry3d& X_estimate) {
+  if (last_true_p_) path_m_ += (X_true.translation() - *last_true_p_).norm();
+  last_true_p_ = X_true.translation();
+  const Eigen::AngleAxisd e(X_true.linear().transpose() * X_estimate.linear());
+  const Eigen::Vector3d e_B = e.angle() * e.axis();  // about B's axes: x roll, y pitch
+  const auto bin = static_cast<std::size_t>(path_m_ / kTiltBin_m);
+  if (tilt_bins_.size() <= bin) tilt_bins_.resize(bin + 1);
+  tilt_bins_[bin].roll_sq += e_B.x() * e_B.x();
+  tilt_bins_[bin].pitch_sq += e_B.y() * e_B.y();
+  ++tilt_bins_[bin].epochs;
+
+  if (!path_.empty() && path_m_ - path_.back().s_m < kRpeStep_m) return;
+  path_.push_back({path_m_, X_true, X_estimate});
+  for (RpeSum& r : rpe_) {
+    // The newest pose at least d behind: the segment's start.
+    const auto after = std::upper_bound(path_.begin(), path_.end(), path_m_ - r.d_m,
+                                        [](double s, const PathSample& p) { return s < p.s_m; });
+    if (after == path_.begin()) continue;
+    const PathSample& start = *(after - 1);
+    const Eigen::Isometry3d moved_true = start.X_true.inverse() * X_true;
+    const Eigen::Isometry3d moved_estimate = start.X_estimate.inverse() * X_estimate;
+    r.sq += (moved_true.inverse() * moved_estimate).translation().squaredNorm();
+    ++r.segments;
+  }
+  const double longest = rpe_[1].d_m;
+  while (path_.size() > 1 && path_[1].s_m <= path_m_ - longest) path_.pop_front();
 }
 
 NavigationFigures NavigationEvaluator::Figures(double distance_m) const {
@@ -73,6 +107,16 @@ NavigationFigures NavigationEvaluator::Figures(double distance_m) const {
     f.position_nees_mean = nees_sum_ / static_cast<double>(nees_epochs_);
     f.position_nees_in_band = static_cast<double>(in_band_) / static_cast<double>(nees_epochs_);
   }
+  TiltBin second_half;
+  for (std::size_t b = static_cast<std::size_t>(0.5 * path_m_ / kTiltBin_m); b < tilt_bins_.size(); ++b) {
+    second_half.roll_sq += tilt_bins_[b].roll_sq;
+    second_half.pitch_sq += tilt_bins_[b].pitch_sq;
+    second_half.epochs += tilt_bins_[b].epochs;
+  }
+  f.roll_rms_second_half_deg = core::RadToDeg(Rms(second_half.roll_sq, second_half.epochs));
+  f.pitch_rms_second_half_deg = core::RadToDeg(Rms(second_half.pitch_sq, second_half.epochs));
+  f.rpe_10m_rms_m = Rms(rpe_[0].sq, rpe_[0].segments);
+  f.rpe_100m_rms_m = Rms(rpe_[1].sq, rpe_[1].segments);
   return f;
 }
 

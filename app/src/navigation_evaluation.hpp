@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <deque>
 #include <optional>
+#include <vector>
 
 #include "marssim/core/time.hpp"
 #include "marssim/vehicles/trajectory.hpp"
@@ -25,6 +26,15 @@ struct NavigationFigures {
   /// [0.216, 9.348] in 95 % of the epochs (Bar-Shalom et al. 2001, §5.4).
   double position_nees_mean = 0.0;
   double position_nees_in_band = 0.0;     // the fraction of epochs inside that band
+  /// Roll and pitch errors (the attitude error about B's x and y axes), RMS over
+  /// the epochs of the second half of the path travelled.
+  double roll_rms_second_half_deg = 0.0;
+  double pitch_rms_second_half_deg = 0.0;
+  /// Relative pose error (Sturm et al. 2012) over the path's 10 m and 100 m
+  /// segments: RMS of the translation error of the believed motion over each,
+  /// against the true one [m]; 0 where the path was shorter.
+  double rpe_10m_rms_m = 0.0;
+  double rpe_100m_rms_m = 0.0;
 };
 
 class NavigationEvaluator {
@@ -45,15 +55,35 @@ class NavigationEvaluator {
     Eigen::Isometry3d X_NB;
     Eigen::Matrix3d P;
   };
+  /// Roll and pitch errors summed over a metre of path.
+  struct TiltBin {
+    double roll_sq = 0.0, pitch_sq = 0.0;
+    std::size_t epochs = 0;
+  };
+  /// The poses a relative pose error compares, every kRpeStep_m of path.
+  struct PathSample {
+    double s_m;
+    Eigen::Isometry3d X_true, X_estimate;
+  };
+  struct RpeSum {
+    double d_m, sq = 0.0;
+    std::size_t segments = 0;
+  };
   /// Scores the estimates the truth has reached, oldest first.
   void ScoreReady();
   void Score(const Estimate& e);
+  void ScorePath(const Eigen::Isometry3d& X_true, const Eigen::Isometry3d& X_estimate);
 
   std::optional<vehicles::Trajectory> truth_;
   std::deque<Estimate> pending_;
   std::size_t epochs_ = 0, nees_epochs_ = 0, in_band_ = 0;
   double position_sq_ = 0.0, attitude_sq_ = 0.0, nees_sum_ = 0.0;
   Eigen::Vector3d last_error_N_ = Eigen::Vector3d::Zero();
+  double path_m_ = 0.0;  // along the true positions scored
+  std::optional<Eigen::Vector3d> last_true_p_;
+  std::vector<TiltBin> tilt_bins_;
+  std::deque<PathSample> path_;
+  RpeSum rpe_[2] = {{10.0}, {100.0}};
 };
 
 }  // namespace marssim::app

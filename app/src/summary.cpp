@@ -54,6 +54,10 @@ nlohmann::ordered_json NavigationJson(const NavigationFigures& f) {
   j["attitude_rms_deg"] = f.attitude_rms_deg;
   j["position_nees_mean"] = f.position_nees_mean;
   j["position_nees_in_95_band"] = f.position_nees_in_band;
+  j["roll_rms_second_half_deg"] = f.roll_rms_second_half_deg;
+  j["pitch_rms_second_half_deg"] = f.pitch_rms_second_half_deg;
+  j["rpe_10m_rms_m"] = f.rpe_10m_rms_m;
+  j["rpe_100m_rms_m"] = f.rpe_100m_rms_m;
   return j;
 }
 

@@ -1,8 +1,12 @@
 // The navigation evaluator scores each estimate against the truth at its true
-// time, whichever of the two arrives first.
+// time, whichever of the two arrives first; the tilt over the second half of
+// the path and the relative pose error over its 10 m and 100 m segments.
 #include "navigation_evaluation.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
 
 #include "marssim/core/rotation.hpp"
 
@@ -56,6 +60,53 @@ TEST(NavigationEvaluator, AnOverconfidentEstimateFallsOutsideTheBandAndNoEstimat
   EXPECT_NEAR(f.position_nees_mean, 100.0, 1e-9);
   EXPECT_DOUBLE_EQ(f.position_nees_in_band, 0.0);
   EXPECT_DOUBLE_EQ(f.final_error_percent_of_distance, 0.0);  // no distance travelled
+}
+
+/// 200 m north at 1 m/s, estimated every 5 cm by `believe`(true position, time).
+NavigationFigures ScoreStraightPath(const std::function<Eigen::Isometry3d(double)>& believe) {
+  NavigationEvaluator e;
+  for (int k = 0; k <= 4000; ++k) {
+    const double t = 0.05 * k;
+    e.AddTruth(Truth(t));
+    e.AddEstimate(core::FromSeconds(t), believe(t), Eigen::Matrix3d::Identity());
+  }
+  e.Finish();
+  return e.Figures(200.0);
+}
+
+// Rolled 1° over the first half of the path and 0.1° over the second, pitched 0.2°.
+TEST(NavigationEvaluator, TheTiltIsScoredOverTheSecondHalfOfThePath) {
+  const NavigationFigures f = ScoreStraightPath([](double t) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(t, 0.0, 0.0);
+    X.linear() = (Eigen::AngleAxisd(core::DegToRad(t < 100.0 ? 1.0 : 0.1), Eigen::Vector3d::UnitX()) *
+                  Eigen::AngleAxisd(core::DegToRad(0.2), Eigen::Vector3d::UnitY()))
+                     .toRotationMatrix();
+    return X;
+  });
+  EXPECT_NEAR(f.roll_rms_second_half_deg, 0.1, 1e-3);
+  EXPECT_NEAR(f.pitch_rms_second_half_deg, 0.2, 1e-3);
+  // Each segment's motion, seen from its start's believed attitude, tilts 0.2°.
+  EXPECT_NEAR(f.rpe_10m_rms_m, 10.05 * std::sin(core::DegToRad(0.2)), 1e-3);
+}
+
+// Believed 1 % longer: every segment's motion 1 % too long.
+TEST(NavigationEvaluator, TheRelativeErrorOfEachSegmentIsItsMotionsError) {
+  const NavigationFigures f = ScoreStraightPath([](double t) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(1.01 * t, 0.0, 0.0);
+    return X;
+  });
+  // Segments start at the newest pose d or more behind, 0.1 m apart: d to d + 0.1 m long.
+  EXPECT_NEAR(f.rpe_10m_rms_m, 0.01 * 10.05, 0.0006);
+  EXPECT_NEAR(f.rpe_100m_rms_m, 0.01 * 100.05, 0.0006);
+  NavigationEvaluator short_path;
+  short_path.AddTruth(Truth(0.0));
+  short_path.AddTruth(Truth(5.0));
+  short_path.AddEstimate(0, Eigen::Isometry3d::Identity(), Eigen::Matrix3d::Identity());
+  short_path.AddEstimate(core::FromSeconds(5.0), Eigen::Isometry3d::Identity(), Eigen::Matrix3d::Identity());
+  short_path.Finish();
+  EXPECT_DOUBLE_EQ(short_path.Figures(5.0).rpe_10m_rms_m, 0.0);  // no 10 m segment in 5 m
 }
 
 }  // namespace marssim::app

@@ -102,6 +102,21 @@ double NavigationFilter::Update(const Eigen::VectorXd& y, const Eigen::MatrixXd&
   P_ = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
   P_ = 0.5 * (P_ + P_.transpose()).eval();
 
+  // In motion the reset turns the axes ψ is taken in: the estimate's own, which
+  // the correction turns by δψ̂, so the error's covariance turns with them,
+  // exp(−[δψ̂×]). Without it the one direction no aid can see, a turn of the
+  // whole solution about the plumb line (ψ = C_UN·ĝ in these axes), would slip
+  // out of the covariance's unobservable part a little at each correction, and
+  // a straight drive would make the heading falsely certain (Huang et al. 2010's
+  // inconsistency again: on the 200 m course with an ideal IMU its σ fell from
+  // 1° to 0.55° in 30 s without this, and stays at 0.99° with it). While still
+  // the tilt–bias combination is what must stay unseen, and it lives in the
+  // case's axes with the held force (see Propagate): the covariance stays put.
+  if (!still_) {
+    const Block3 turn = RotationVectorToQuaternion(-dx.segment<3>(kAttitude)).toRotationMatrix();
+    P_.middleRows<3>(kAttitude) = (turn * P_.middleRows<3>(kAttitude)).eval();
+    P_.middleCols<3>(kAttitude) = (P_.middleCols<3>(kAttitude) * turn.transpose()).eval();
+  }
   InertialState& s = ins_.mutable_state();
   s.p_OU_N += dx.segment<3>(kPosition);
   s.v_NU_N += dx.segment<3>(kVelocity);

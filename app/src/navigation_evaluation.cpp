@@ -52,6 +52,8 @@ void NavigationEvaluator::Score(const Estimate& e) {
   const Eigen::Vector3d dp = e.X_NB.translation() - X_true.translation();
   const double angle = Eigen::AngleAxisd(X_true.linear().transpose() * e.X_NB.linear()).angle();
   position_sq_ += dp.squaredNorm();
+  vertical_sq_ += dp.z() * dp.z();
+  last_horizontal_sigma_ = std::sqrt(std::max(0.0, e.P(0, 0) + e.P(1, 1)));
   attitude_sq_ += angle * angle;
   last_error_N_ = dp;
   ++epochs_;
@@ -100,8 +102,10 @@ NavigationFigures NavigationEvaluator::Figures(double distance_m) const {
   const auto n = static_cast<double>(epochs_);
   f.final_horizontal_error_m = last_error_N_.head<2>().norm();  // N: north, east, down
   f.final_vertical_error_m = std::abs(last_error_N_.z());
+  f.final_horizontal_sigma_m = last_horizontal_sigma_;
   f.final_error_percent_of_distance = distance_m > 0.0 ? 100.0 * f.final_horizontal_error_m / distance_m : 0.0;
   f.position_ate_rms_m = std::sqrt(position_sq_ / n);
+  f.vertical_rms_m = std::sqrt(vertical_sq_ / n);
   f.attitude_rms_deg = core::RadToDeg(std::sqrt(attitude_sq_ / n));
   if (nees_epochs_ > 0) {
     f.position_nees_mean = nees_sum_ / static_cast<double>(nees_epochs_);

@@ -18,8 +18,10 @@ struct NavigationFigures {
   std::size_t epochs = 0;                 // estimates scored
   double final_horizontal_error_m = 0.0;  // at the last estimate
   double final_vertical_error_m = 0.0;
+  double final_horizontal_sigma_m = 0.0;  // the filter's own: √(P_nn + P_ee) at the last estimate
   double final_error_percent_of_distance = 0.0;  // horizontal, of the distance travelled
   double position_ate_rms_m = 0.0;        // RMS of the 3-D position error over the epochs
+  double vertical_rms_m = 0.0;            // RMS of its vertical part
   double attitude_rms_deg = 0.0;          // RMS of the angle between the believed and the true attitude
   /// Normalised estimation error squared of the position, δpᵀ·P⁻¹·δp: 3 on
   /// average for a consistent filter, inside χ²(3)'s two-sided 95 % band
@@ -77,8 +79,9 @@ class NavigationEvaluator {
   std::optional<vehicles::Trajectory> truth_;
   std::deque<Estimate> pending_;
   std::size_t epochs_ = 0, nees_epochs_ = 0, in_band_ = 0;
-  double position_sq_ = 0.0, attitude_sq_ = 0.0, nees_sum_ = 0.0;
+  double position_sq_ = 0.0, vertical_sq_ = 0.0, attitude_sq_ = 0.0, nees_sum_ = 0.0;
   Eigen::Vector3d last_error_N_ = Eigen::Vector3d::Zero();
+  double last_horizontal_sigma_ = 0.0;
   double path_m_ = 0.0;  // along the true positions scored
   std::optional<Eigen::Vector3d> last_true_p_;
   std::vector<TiltBin> tilt_bins_;

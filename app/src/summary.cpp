@@ -49,8 +49,10 @@ nlohmann::ordered_json NavigationJson(const NavigationFigures& f) {
   j["epochs"] = f.epochs;
   j["final_horizontal_error_m"] = f.final_horizontal_error_m;
   j["final_vertical_error_m"] = f.final_vertical_error_m;
+  j["final_horizontal_sigma_m"] = f.final_horizontal_sigma_m;
   j["final_error_percent_of_distance"] = f.final_error_percent_of_distance;
   j["position_ate_rms_m"] = f.position_ate_rms_m;
+  j["vertical_rms_m"] = f.vertical_rms_m;
   j["attitude_rms_deg"] = f.attitude_rms_deg;
   j["position_nees_mean"] = f.position_nees_mean;
   j["position_nees_in_95_band"] = f.position_nees_in_band;

@@ -41,6 +41,8 @@ TEST(NavigationEvaluator, AnEstimateOneMetreEastIsOneMetreOffWhereverTheTruthIs)
   EXPECT_NEAR(f.final_vertical_error_m, 0.0, 1e-12);
   EXPECT_NEAR(f.final_error_percent_of_distance, 10.0, 1e-10);
   EXPECT_NEAR(f.position_ate_rms_m, 1.0, 1e-12);
+  EXPECT_NEAR(f.vertical_rms_m, 0.0, 1e-12);
+  EXPECT_NEAR(f.final_horizontal_sigma_m, std::sqrt(2.0), 1e-12);  // P = I
   EXPECT_NEAR(f.attitude_rms_deg, 2.0, 1e-9);
   EXPECT_NEAR(f.position_nees_mean, 1.0, 1e-12);  // δpᵀ·I⁻¹·δp
   EXPECT_DOUBLE_EQ(f.position_nees_in_band, 1.0);

@@ -83,4 +83,27 @@ TEST(QuadrotorPilot, ClimbsWhenToldItIsBelowItsTarget) {
   EXPECT_GT(sum(low.Control(EastFacingAt(0, 0, 4.0), 0.002)), sum(high.Control(EastFacingAt(0, 0, 6.0), 0.002)));
 }
 
+// On its feet with a first leg straight up: holding at the start (an INS
+// aligning) it stays on the ground; without the hold it climbs.
+TEST(QuadrotorPilot, HoldingAtTheStartItStaysWhereItStarts) {
+  Flat f;
+  VehicleSpec s;
+  s.params = QuadrotorPreset("mars_quad");
+  const double g = core::Mars().surface_gravity_mps2, rho = 0.015;
+  const RotorModel rotors{std::get<QuadrotorParams>(s.params), rho};
+  const double hover = rotors.SpeedForThrust(std::get<QuadrotorParams>(s.params).mass_kg * g / 4.0);
+  const auto sum = [](const std::array<double, 4>& w) { return std::accumulate(w.begin(), w.end(), 0.0); };
+  const double on_feet = 0.5 * std::get<QuadrotorParams>(s.params).body_size_m.z() + 0.02;
+  for (const double hold_s : {5.0, 0.0}) {
+    s.mission = {{Eigen::Vector2d(0, 0), 1.0, 0.0, hold_s}, {Eigen::Vector2d(0, 0), 1.0, 10.0}};
+    QuadrotorPilot pilot(f.surface, s, g, rho);
+    const double thrust = sum(pilot.Control(EastFacingAt(0, 0, on_feet), 0.002));
+    if (hold_s > 0.0) {
+      EXPECT_LE(thrust, 4.0 * hover) << "holding at the start, it must not climb";
+    } else {
+      EXPECT_GT(thrust, 4.0 * hover * 1.01) << "no hold: it climbs the first leg";
+    }
+  }
+}
+
 }  // namespace marssim::vehicles

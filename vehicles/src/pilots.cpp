@@ -61,7 +61,8 @@ std::array<double, 4> QuadrotorPilot::Control(const FollowedState& state, double
   const Eigen::Vector3d dir = (b - a).norm() > 1e-6 ? Eigen::Vector3d((b - a).normalized()) : Eigen::Vector3d::Zero();
   Eigen::Vector3d target;
   if (progress_.done() || progress_.holding()) {
-    target = progress_.done() ? path.point(path.segments()) : b;
+    // A hold is at the end of the leg just flown, or at the start before any.
+    target = progress_.done() ? path.point(path.segments()) : (progress_.holding_at_start() ? a : b);
     speed = 0.0;
   } else {
     target = a + s * (b - a);

@@ -72,6 +72,8 @@ class MissionProgress {
   /// The current leg, clamped to the last one.
   std::size_t current_segment() const { return std::min(leg_, path_.segments() - 1); }
   bool holding() const { return hold_left_s_ >= 0.0; }
+  /// Holding at the first waypoint, before any leg (where it holds is where it starts).
+  bool holding_at_start() const { return holding() && holding_at_start_; }
   bool done() const { return done_; }
   bool on_last_leg() const { return leg_ + 1 >= path_.segments(); }
   double cross_track_rms_m() const;

@@ -32,7 +32,8 @@ void BenchNavigation(const BenchNavigationOptions& o) {
   const Eigen::Vector3d w_U = gravity.w_IN_N(), f_U = -gravity.g_N(Eigen::Vector3d::Zero());
   const estimation::AlignmentPrior prior =
       estimation::CoarseAlignment(w_U, f_U, 1.0, 0.0, Eigen::Vector3d::Zero(), {}, figures, gravity);
-  estimation::NavigationFilter filter(gravity, figures, prior.state, prior.covariance, 0.01, prior.gyro_bias, prior.accel_bias);
+  estimation::NavigationFilter filter(gravity, figures, prior.state, prior.covariance, 0.01, prior.gyro_bias,
+                                      prior.accel_bias);
   // A still IMU with white noise: the cost does not depend on the motion.
   core::RandomStream rng = core::RandomStream::Derive(1, "bench", "navigation");
   const auto intervals = static_cast<std::int64_t>(o.seconds * o.imu_rate_hz);

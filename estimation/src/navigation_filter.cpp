@@ -2,7 +2,6 @@
 
 #include <Eigen/Cholesky>
 
-
 namespace marssim::estimation {
 namespace {
 

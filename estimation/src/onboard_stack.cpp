@@ -123,7 +123,8 @@ void OnboardStack::OnImu(const comm::ImuSample& m) {
     prior.state.q_NU = Eigen::Quaterniond(C_NU);
     prior.state.p_OU_N = config_.start_p_OB_N + C_NU * R_BU.transpose() * config_.mounting.X_BU.translation();
     prior.gyro_bias = mean_w - C_NU.transpose() * gravity_.w_IN_N();
-    NavigationFilter filter(gravity_, config_.imu, prior.state, prior.covariance, config_.baro_bias_walk, prior.gyro_bias, prior.accel_bias);
+    NavigationFilter filter(gravity_, config_.imu, prior.state, prior.covariance, config_.baro_bias_walk, prior.gyro_bias,
+                            prior.accel_bias);
     fusion_ = std::make_unique<DelayedFusion>(filter, config_.max_delay);
     ResetWindow(m.stamp);
     Emit(m.stamp);

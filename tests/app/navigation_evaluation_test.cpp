@@ -64,7 +64,9 @@ TEST(NavigationEvaluator, AnOverconfidentEstimateFallsOutsideTheBandAndNoEstimat
   EXPECT_DOUBLE_EQ(f.final_error_percent_of_distance, 0.0);  // no distance travelled
 }
 
-/// 200 m north at 1 m/s, estimated every 5 cm by `believe`(true position, time).
+namespace {
+
+/// 200 m north at 1 m/s, estimated every 5 cm as `believe(t)`.
 NavigationFigures ScoreStraightPath(const std::function<Eigen::Isometry3d(double)>& believe) {
   NavigationEvaluator e;
   for (int k = 0; k <= 4000; ++k) {
@@ -75,6 +77,8 @@ NavigationFigures ScoreStraightPath(const std::function<Eigen::Isometry3d(double
   e.Finish();
   return e.Figures(200.0);
 }
+
+}  // namespace
 
 // Rolled 1° over the first half of the path and 0.1° over the second, pitched 0.2°.
 TEST(NavigationEvaluator, TheTiltIsScoredOverTheSecondHalfOfThePath) {

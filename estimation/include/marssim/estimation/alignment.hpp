@@ -32,7 +32,7 @@ struct AlignmentPrior {
 /// to the local plumb line g_N (the deflection of the vertical the gravity
 /// model holds), so that the levelled attitude is in N. The accelerometer bias
 /// b_a offsets the levelled attitude by exactly b/g: the tilt error is
-/// ψ⊥ = [f_U×]·δb_a/|f|² (ψ in U, NavigationFilter), so the covariance carries
+/// ψ⊥ = [f̂_U×]·δb_a/g (ψ in U, NavigationFilter), so the covariance carries
 /// that correlation (plus the levelling's own noise, VRW/(g·√T)); only a turn
 /// can separate tilt from bias. The bias along f̄ is seen at once, as the mean
 /// force's excess over the gravity model: b_a = (|f̄| − g)·f̄/|f̄| (to second

@@ -50,14 +50,15 @@ void NavigationEvaluator::Score(const Estimate& e) {
   const Eigen::Isometry3d X_true = truth_->X_NB(e.t);
   truth_->DropBefore(e.t);  // estimates come in time order
   const Eigen::Vector3d dp = e.X_NB.translation() - X_true.translation();
-  const double angle = Eigen::AngleAxisd(X_true.linear().transpose() * e.X_NB.linear()).angle();
+  const Eigen::AngleAxisd error(X_true.linear().transpose() * e.X_NB.linear());
+  const double angle = error.angle();
   position_sq_ += dp.squaredNorm();
   vertical_sq_ += dp.z() * dp.z();
   last_horizontal_sigma_ = std::sqrt(std::max(0.0, e.P(0, 0) + e.P(1, 1)));
   attitude_sq_ += angle * angle;
   last_error_N_ = dp;
   ++epochs_;
-  ScorePath(X_true, e.X_NB);
+  ScorePath(X_true, e.X_NB, angle * error.axis());
   const Eigen::LDLT<Eigen::Matrix3d> P(e.P);
   if (P.info() == Eigen::Success && P.isPositive() && (P.vectorD().array() > 0.0).all()) {
     const double nees = dp.dot(P.solve(dp));
@@ -67,11 +68,10 @@ void NavigationEvaluator::Score(const Estimate& e) {
   }
 }
 
-void NavigationEvaluator::ScorePath(const Eigen::Isometry3d& X_true, const Eigen::Isometry3d& X_estimate) {
+void NavigationEvaluator::ScorePath(const Eigen::Isometry3d& X_true, const Eigen::Isometry3d& X_estimate,
+                                    const Eigen::Vector3d& e_B) {
   if (last_true_p_) path_m_ += (X_true.translation() - *last_true_p_).norm();
   last_true_p_ = X_true.translation();
-  const Eigen::AngleAxisd e(X_true.linear().transpose() * X_estimate.linear());
-  const Eigen::Vector3d e_B = e.angle() * e.axis();  // about B's axes: x roll, y pitch
   const auto bin = static_cast<std::size_t>(path_m_ / kTiltBin_m);
   if (tilt_bins_.size() <= bin) tilt_bins_.resize(bin + 1);
   tilt_bins_[bin].roll_sq += e_B.x() * e_B.x();

@@ -74,7 +74,8 @@ class NavigationEvaluator {
   /// Scores the estimates the truth has reached, oldest first.
   void ScoreReady();
   void Score(const Estimate& e);
-  void ScorePath(const Eigen::Isometry3d& X_true, const Eigen::Isometry3d& X_estimate);
+  /// `e_B`: the attitude error as a rotation vector about B's axes (x roll, y pitch).
+  void ScorePath(const Eigen::Isometry3d& X_true, const Eigen::Isometry3d& X_estimate, const Eigen::Vector3d& e_B);
 
   std::optional<vehicles::Trajectory> truth_;
   std::deque<Estimate> pending_;

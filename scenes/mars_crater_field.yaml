@@ -1,6 +1,9 @@
 # The default scene: a UGV and a Mars-capable quadrotor map a generated crater
 # field on the Jezero crater floor (Mars 2000 equirectangular map coordinates,
-# IAU_2015:49910, millions of metres). Every key is in docs/scene-format.md.
+# IAU_2015:49910, millions of metres). The UGV aligns 5 s, then drives on its
+# own estimate (IMU, barometer, wheel encoders); the quadrotor, which starts in
+# the air and has no horizontal aid before laser SLAM, flies on truth and does
+# not navigate. Every key is in docs/scene-format.md.
 name: mars_crater_field
 planet: mars
 seed: 42
@@ -27,8 +30,10 @@ vehicles:
     barometer: {rate_hz: 10}
     clock: {drift_ppm: 20, offset_s: 1.5}    # free-running: no PPS on Mars
     physics: {preset: jaguar4x4, payload_kg: 5}
+    wheel_encoders: {}
+    navigation: {alignment_s: 5}   # steered by its own estimate (closed loop) after a 5 s alignment
     mission:                     # 0.5 m/s east, then north; it starts on clear ground (the lane 1 m north crosses rocks)
-      - {east_north_m: [4598850.0, 1089549.0]}
+      - {east_north_m: [4598850.0, 1089549.0], hold_s: 5}
       - {east_north_m: [4598856.0, 1089549.0], speed_mps: 0.5}
       - {east_north_m: [4598856.0, 1089553.0], speed_mps: 0.5}
     lasers:

@@ -3,7 +3,8 @@
 # terrain, driven once around from its south-west corner at 0.5 m/s after an
 # 11 s stand (10 s alignment). ADIS16488 with all its errors, barometer, wheel
 # encoders; the stack aids with zero-velocity and zero-rate updates, the
-# non-holonomic constraints and the wheels' forward speed. Guided by truth.
+# non-holonomic constraints and the wheels' forward speed. Guided by its
+# estimate (closed loop; --set vehicles.0.navigation.guidance=truth for a sensor study).
 # summary.json: vehicles[0].navigation; over seeds:
 #   build/app/marssim sweep scenes/ugv_course_200m.yaml --out DIR --seeds 1-10 --jobs 2
 name: ugv_course_200m

@@ -1,4 +1,4 @@
-# A UGV's own navigation in the run, guided by truth: it stands 11 s (its 10 s
+# A UGV's own navigation in the run, guided by its estimate: it stands 11 s (its 10 s
 # alignment: levelling, then zero-velocity and zero-rate updates), then drives
 # 20 m east at 0.5 m/s. Its on-board stack takes the IMU, barometer and wheel
 # encoder messages as they leave the wire; the run writes its estimate

@@ -1,6 +1,7 @@
 # The paper's section 7 experiment: a VW bus on an Earth test field, scanned
 # from above by a UAV flying at about 5 m and from the side by a UGV with its
-# laser turret. Both move by physics (Bullet, Earth gravity). Map CRS: UTM zone 32N (the Braunschweig test field).
+# laser turret. Both move by physics (Bullet, Earth gravity); the parked UGV
+# navigates and is held by its own estimate, the UAV flies on truth. Map CRS: UTM zone 32N (the Braunschweig test field).
 # Every key is documented in docs/scene-format.md.
 name: vw_bus
 planet: earth
@@ -44,6 +45,8 @@ vehicles:
     barometer: {rate_hz: 10}
     clock: {drift_ppm: 30, offset_s: 0.25, pps: true}   # GNSS PPS on the Earth test field
     physics: {preset: jaguar4x4}
+    wheel_encoders: {}
+    navigation: {alignment_s: 5}   # parked, it holds what its own estimate says (closed loop)
     mission:                     # parked beside the bus, facing along it
       - {east_north_m: [604020.0, 5792013.5]}
     lasers:

@@ -43,10 +43,14 @@ void CheckCommand(const std::string& scene, const std::vector<core::YamlOverride
     for (const LaserConfig& l : v.lasers) std::cout << ", laser '" << l.name << "' (" << l.mount << ")";
     if (v.imu) std::cout << ", IMU " << v.imu->model << " at " << v.imu->rate_hz << " Hz";
     if (v.barometer) std::cout << ", barometer at " << v.barometer->rate_hz << " Hz";
+    if (v.navigation) {
+      std::cout << ", navigating, guided by its " << (v.navigation->guidance == Guidance::kTruth ? "truth" : "estimate");
+    }
     std::cout << "\n";
   }
   std::cout << "  maps at " << c.mapping.resolution_m << " m, rays to " << c.mapping.max_range_m << " m"
             << (c.frames ? "; frames drawn" : "") << "\n";
+  for (const std::string& w : SceneWarnings(c)) std::cout << "  warning: " << w << "\n";
 }
 
 }  // namespace marssim::app

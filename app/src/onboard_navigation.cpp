@@ -88,7 +88,11 @@ OnboardNavigation::OnboardNavigation(const World& w, std::size_t v, const std::s
                  "sigma_north_m,sigma_east_m,sigma_down_m,sigma_v_north_mps,sigma_v_east_mps,sigma_v_down_mps,"
                  "sigma_tilt_x_deg,sigma_tilt_y_deg,sigma_tilt_z_deg,aligned\n");
   }
-  stack_ = std::make_unique<estimation::OnboardStack>(StackConfigFor(w, v),
+  const estimation::StackConfig config = StackConfigFor(w, v);
+  start_X_NB_ = Eigen::Isometry3d::Identity();
+  start_X_NB_.linear() = core::RotationFromYawPitchRoll(config.start_heading_rad, 0.0, 0.0);
+  start_X_NB_.translation() = config.start_p_OB_N;
+  stack_ = std::make_unique<estimation::OnboardStack>(config,
                                                       [this](const estimation::NavigationSolution& s) { OnSolution(s); });
 }
 
@@ -96,7 +100,27 @@ OnboardNavigation::~OnboardNavigation() = default;
 
 comm::MessageSink& OnboardNavigation::stack() { return *stack_; }
 
+vehicles::FollowedState OnboardNavigation::Followed(core::Time now) const {
+  Eigen::Isometry3d X_NB = start_X_NB_;
+  Eigen::Vector3d v_NB_N = Eigen::Vector3d::Zero(), w_NB_B = Eigen::Vector3d::Zero();
+  if (latest_) {
+    X_NB = latest_->X_NB;
+    v_NB_N = latest_->v_NB_N;
+    w_NB_B = latest_->w_NB_B;
+    X_NB.translation() += v_NB_N * core::ToSeconds(now - latest_->stamp);
+  }
+  // N and W are the same local frame at O, NED and ENU (core/frames.hpp).
+  const Eigen::Matrix3d R_WN = core::MapFrame::R_NM().transpose();
+  vehicles::FollowedState f;
+  f.X_WB.linear() = R_WN * X_NB.linear();
+  f.X_WB.translation() = R_WN * X_NB.translation();
+  f.v_WB_W = R_WN * v_NB_N;
+  f.w_WB_W = f.X_WB.linear() * w_NB_B;
+  return f;
+}
+
 void OnboardNavigation::OnSolution(const estimation::NavigationSolution& s) {
+  latest_ = s;
   evaluator_.AddEstimate(t_true_, s.X_NB, s.covariance.topLeftCorner<3, 3>());
   if (!csv_) return;
   tum_->Write({t_true_, s.X_NB});

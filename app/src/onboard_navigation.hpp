@@ -9,6 +9,7 @@
 #include "marssim/app/world.hpp"
 #include "marssim/comm/message_sink.hpp"
 #include "marssim/estimation/onboard_stack.hpp"
+#include "marssim/vehicles/pilots.hpp"
 #include "navigation_evaluation.hpp"
 
 namespace marssim::app {
@@ -36,6 +37,11 @@ class OnboardNavigation {
   /// stack never sees: it puts the estimate on the truth's time axis).
   void SetTrueTime(core::Time t_true) { t_true_ = t_true; }
   NavigationEvaluator& evaluator() { return evaluator_; }
+  /// What the vehicle's pilot follows when it is guided by its estimate, at
+  /// `now` on the vehicle's clock: the newest solution carried on to `now` at
+  /// its velocity (messages wait in the stamp-order collator for the scan in
+  /// progress, up to 25 ms), or the known start pose before the first.
+  vehicles::FollowedState Followed(core::Time now) const;
   /// Closes the files; an InputError when a write failed.
   void Close();
 
@@ -44,6 +50,8 @@ class OnboardNavigation {
 
   const World& w_;
   core::Time t_true_ = 0;
+  Eigen::Isometry3d start_X_NB_;
+  std::optional<estimation::NavigationSolution> latest_;
   std::optional<TumWriter> tum_;
   std::string csv_path_;
   OutputFile csv_{nullptr, &std::fclose};

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -76,6 +77,9 @@ struct Simulation::State {
       } else {
         encoders.emplace_back();
       }
+      const auto& n = world.config.vehicles[v].navigation;
+      guided_by_estimate.push_back(n && n->guidance == Guidance::kEstimate);
+      closed_loop = closed_loop || guided_by_estimate.back();
     }
   }
   const World& w;
@@ -85,28 +89,45 @@ struct Simulation::State {
   std::vector<std::optional<WheelEncoderSampler>> encoders;  // per vehicle
   std::vector<TruthStreams> truths;                          // per vehicle
   std::vector<std::unique_ptr<OnboardNavigation>> navigation;  // per vehicle; null for one that does not navigate
-  std::vector<std::unique_ptr<VehicleOutbox>> outboxes;  // per vehicle, with an output folder
+  std::vector<std::unique_ptr<VehicleOutbox>> outboxes;  // per vehicle; null for one whose messages no one hears
+  std::vector<bool> guided_by_estimate;                  // per vehicle
+  bool closed_loop = false;  // some pilot follows its estimate: physics and sensors go one step at a time
   fs::path out;
   std::vector<ScanJob> jobs;
   std::size_t next_job = 0;
+  Time sensed = 0;  // every sensor has sampled up to here
   Time now = 0;
+  /// Scans simulated and delivered, not yet mapped: mapped a batch at a time.
+  std::vector<ScanJob> unmapped_jobs;
+  std::vector<SimulatedScan> unmapped_scans;
+  std::vector<std::vector<float>> unmapped_distances;
   std::unique_ptr<ReferenceProducts> products;
   std::unique_ptr<ProgressLine> progress;
   PhaseTimer timer;
   std::chrono::steady_clock::time_point wall_start = std::chrono::steady_clock::now();
 
   double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); }
-  /// Physics up to t, then the inertial samples whose truth is final by then.
-  void StepTo(Time t);
+  /// Physics, sensors and on-board stacks up to t: in leaps of kChunk when every
+  /// pilot follows truth, else one physics step at a time, each step's
+  /// messages consumed before the pilots follow their estimates into the next.
+  void RunUntil(Time t);
+  /// What each pilot follows in the next physics step: its estimate, or truth (none).
+  std::vector<std::optional<vehicles::FollowedState>> Guidance() const;
+  /// The sensors up to t, where the truth is final: inertial samples, wheel
+  /// encoders and every scan whose last beam has fired; then the messages go on.
+  void SenseUntil(Time t);
   void Deliver(std::size_t vehicle, const comm::Delivery& d) {
-    if (!outboxes.empty()) outboxes[vehicle]->Consume(d);
+    if (outboxes[vehicle]) outboxes[vehicle]->Consume(d);
   }
   /// Lets each vehicle's messages go on up to where all its sensors have emitted.
   void ReleaseMessages();
   /// Forgets the truth before what its readers still need: the scans not yet
   /// simulated, the inertial sensors and the caller, who may read it from `caller_from` on.
   void DropTruthNoOneNeeds(Time caller_from);
-  void SimulateChunk(std::size_t begin, std::size_t end);
+  /// Simulates jobs [begin, end), delivers their messages, and keeps them to be mapped.
+  void SimulateScans(std::size_t begin, std::size_t end);
+  /// Maps and adds to the products the scans simulated so far.
+  void MapScans();
   void Write();
   std::vector<CloudOverlap> Overlaps();
 };
@@ -114,22 +135,23 @@ struct Simulation::State {
 Simulation::Simulation(const World& w, const std::string& out_dir, bool progress) : s_(std::make_unique<State>(w)) {
   s_->jobs = PlanScans(w);
   s_->progress = std::make_unique<ProgressLine>(progress);
-  // The stacks take their messages from the outboxes: a viewer's run (no
-  // output folder) emits none, so its vehicles do not navigate.
-  s_->navigation.resize(w.vehicles.size());
+  // Every vehicle that navigates does so, in a viewer's run too; with no
+  // output folder, only its stack hears its messages.
+  bool navigation = false;
+  for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
+    if (!w.config.vehicles[v].navigation) continue;
+    StackConfigFor(w, v);  // input errors before anything is written
+    navigation = true;
+  }
   if (!out_dir.empty()) {
-    bool navigation = false;
-    for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
-      if (!w.config.vehicles[v].navigation) continue;
-      StackConfigFor(w, v);  // input errors before anything is written
-      navigation = true;
-    }
     MakeDirs(out_dir, navigation);
     s_->out = out_dir;
-    for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
-      if (w.config.vehicles[v].navigation) s_->navigation[v] = std::make_unique<OnboardNavigation>(w, v, out_dir);
-      s_->outboxes.push_back(std::make_unique<VehicleOutbox>(w.vehicles[v], s_->out, s_->navigation[v].get()));
-    }
+  }
+  s_->navigation.resize(w.vehicles.size());
+  for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
+    if (w.config.vehicles[v].navigation) s_->navigation[v] = std::make_unique<OnboardNavigation>(w, v, out_dir);
+    const bool heard = !out_dir.empty() || s_->navigation[v];
+    s_->outboxes.push_back(heard ? std::make_unique<VehicleOutbox>(w.vehicles[v], s_->out, s_->navigation[v].get()) : nullptr);
   }
   s_->truths.reserve(w.vehicles.size());
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
@@ -152,27 +174,42 @@ void Simulation::AdvanceTo(Time t) {
   s.timer.Lap("frames");  // what the caller did since the last step: drawing frames, or nothing
   const Time caller_from = s.now;
   t = std::min(t, end());
-  while (s.next_job < s.jobs.size() && s.jobs[s.next_job].t_first < t) {
-    const Time chunk_end = std::min(t, s.jobs[s.next_job].t_first + kChunk);
-    std::size_t stop = s.next_job;
-    while (stop < s.jobs.size() && s.jobs[stop].t_first < chunk_end) ++stop;
-    s.StepTo(s.jobs[stop - 1].t_first + kLongestScan);  // every beam of the chunk has fired
-    s.SimulateChunk(s.next_job, stop);
-    s.next_job = stop;
-    s.ReleaseMessages();
-    s.progress->Update("sim", core::ToSeconds(chunk_end), s.w.config.duration_s, s.wall());
-  }
-  s.StepTo(t);
-  s.ReleaseMessages();
+  s.RunUntil(t);
+  s.MapScans();
   s.DropTruthNoOneNeeds(caller_from);
   s.now = std::max(s.now, t);
+}
+
+void Simulation::State::RunUntil(Time t) {
+  // Open loop, the physics may run ahead of the sensors: the same steps and
+  // samples, fewer and larger batches of scans to raycast in parallel.
+  while (!closed_loop && sensed < t) {
+    const Time to = std::min(t, sensed + kChunk);
+    motion.AdvanceTo(to);
+    SenseUntil(to);
+  }
+  // Closed loop, each step's messages reach the stacks before the next step;
+  // the sensors go as far as the truth is final, whatever t the caller asked for.
+  while (closed_loop && motion.physics_time() < t) {
+    motion.Step(Guidance());
+    SenseUntil(motion.physics_time());
+  }
+  if (sensed < t) SenseUntil(t);  // a scene whose vehicles all follow scripts
+}
+
+std::vector<std::optional<vehicles::FollowedState>> Simulation::State::Guidance() const {
+  std::vector<std::optional<vehicles::FollowedState>> followed(w.vehicles.size());
+  for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
+    if (guided_by_estimate[v]) followed[v] = navigation[v]->Followed(clocks[v].Stamp(motion.physics_time()));
+  }
+  return followed;
 }
 
 void Simulation::State::DropTruthNoOneNeeds(Time caller_from) {
   const Time scans_from = next_job < jobs.size() ? jobs[next_job].t_first : caller_from;
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
     Time from = std::min(caller_from, scans_from);
-    if (!outboxes.empty()) from = std::min(from, inertial[v].truth_needed_from());
+    if (outboxes[v]) from = std::min(from, inertial[v].truth_needed_from());
     motion.DropTruthBefore(v, from);
   }
 }
@@ -181,22 +218,22 @@ void Simulation::State::ReleaseMessages() {
   constexpr Time kNever = std::numeric_limits<Time>::max();
   const Time scans_until = next_job < jobs.size() ? jobs[next_job].t_first : kNever;
   for (std::size_t v = 0; v < outboxes.size(); ++v) {
+    if (!outboxes[v]) continue;
     Time until = std::min(scans_until, inertial[v].emitted_until());
     if (encoders[v]) until = std::min(until, encoders[v]->emitted_until());
     outboxes[v]->Release(until == kNever ? kNever : clocks[v].Stamp(until));
   }
 }
 
-void Simulation::State::StepTo(Time t) {
-  motion.AdvanceTo(t);
+void Simulation::State::SenseUntil(Time t) {
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
     truths[v].TakePoses(motion.truth(v));
     if (motion.has_mission(v)) truths[v].TakeStateRows(motion.TakeStateRows(v));
   }
   timer.Lap("physics");
-  if (outboxes.empty()) return;  // nothing consumes inertial messages
   const bool complete = t >= core::FromSeconds(w.config.duration_s);
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
+    if (!outboxes[v]) continue;  // nothing consumes its inertial messages
     inertial[v].EmitUntil(motion.truth(v), complete, t, clocks[v], *outboxes[v]);
     if (encoders[v]) {
       encoders[v]->EmitUntil(motion.wheel_angles(v), complete, t, clocks[v], *outboxes[v]);
@@ -204,26 +241,45 @@ void Simulation::State::StepTo(Time t) {
     }
   }
   timer.Lap("inertial sensors");
+  std::size_t ready = next_job;
+  while (ready < jobs.size() && jobs[ready].t_last <= t) ++ready;
+  if (ready > next_job) SimulateScans(next_job, ready);
+  next_job = ready;
+  ReleaseMessages();
+  if (!unmapped_jobs.empty() && unmapped_jobs.back().t_first - unmapped_jobs.front().t_first >= kChunk) MapScans();
+  const double whole_s = std::floor(core::ToSeconds(sensed));
+  sensed = std::max(sensed, t);
+  if (core::ToSeconds(sensed) >= whole_s + 1.0) progress->Update("sim", core::ToSeconds(sensed), w.config.duration_s, wall());
 }
 
-void Simulation::State::SimulateChunk(std::size_t begin, std::size_t end) {
-  std::vector<SimulatedScan> results(end - begin);
-  std::vector<std::vector<float>> distances(end - begin);
-  core::ParallelFor(results.size(), [&](std::size_t i) {
-    results[i] = SimulateScan(w, motion.truth(jobs[begin + i].vehicle), clocks[jobs[begin + i].vehicle], jobs[begin + i]);
-    distances[i] = products->SurfaceDistancesOf(results[i]);
+void Simulation::State::SimulateScans(std::size_t begin, std::size_t end) {
+  const std::size_t first = unmapped_scans.size();
+  unmapped_scans.resize(first + end - begin);
+  unmapped_distances.resize(first + end - begin);
+  core::ParallelFor(end - begin, [&](std::size_t i) {
+    const ScanJob& job = jobs[begin + i];
+    unmapped_scans[first + i] = SimulateScan(w, motion.truth(job.vehicle), clocks[job.vehicle], job);
+    unmapped_distances[first + i] = products->SurfaceDistancesOf(unmapped_scans[first + i]);
   });
   timer.Lap("lasers");
-  const std::vector<ScanJob> chunk(jobs.begin() + begin, jobs.begin() + end);
-  products->Map(chunk, results);
-  timer.Lap("mapping");
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const ScanJob& job = chunk[i];
-    SimulatedScan& r = results[i];
+  for (std::size_t i = begin; i < end; ++i) {
+    const ScanJob& job = jobs[i];
+    const SimulatedScan& r = unmapped_scans[first + i - begin];
     Deliver(job.vehicle, {comm::LaserSource(job.laser), job.t_first, r.scan});
     if (r.sync) Deliver(job.vehicle, {comm::LaserSource(job.laser), job.t_first, *r.sync});
-    products->Add(job, r, distances[i]);
+    unmapped_jobs.push_back(job);
   }
+  timer.Lap("writing");
+}
+
+void Simulation::State::MapScans() {
+  if (unmapped_jobs.empty()) return;
+  products->Map(unmapped_jobs, unmapped_scans);
+  timer.Lap("mapping");
+  for (std::size_t i = 0; i < unmapped_jobs.size(); ++i) products->Add(unmapped_jobs[i], unmapped_scans[i], unmapped_distances[i]);
+  unmapped_jobs.clear();
+  unmapped_scans.clear();
+  unmapped_distances.clear();
   timer.Lap("writing");
 }
 
@@ -240,7 +296,7 @@ const std::vector<std::vector<LatestScan>>& Simulation::latest_scans() const { r
 const estimation::OccupancyMapper& Simulation::merged_map() const { return s_->products->merged_map(); }
 
 void Simulation::WriteOutputs() {
-  if (s_->outboxes.empty() && !s_->w.vehicles.empty()) {
+  if (s_->out.empty() && !s_->w.vehicles.empty()) {
     throw std::logic_error("Simulation::WriteOutputs without an output folder");
   }
   // A chunk at a time: each AdvanceTo drops the truth from before it began.
@@ -253,7 +309,9 @@ void Simulation::WriteOutputs() {
 
 void Simulation::State::Write() {
   timer.Lap("lasers");
-  for (auto& o : outboxes) o->Close();
+  for (auto& o : outboxes) {
+    if (o) o->Close();
+  }
   outboxes.clear();  // closes the sensor streams
   for (TruthStreams& t : truths) t.Close();
   for (auto& n : navigation) {

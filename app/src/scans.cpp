@@ -25,7 +25,7 @@ std::vector<ScanJob> PlanScans(const World& w) {
         const Time start = static_cast<Time>(k) * sensors::kUtmScanPeriod;
         const Time t_first = start + (layout.first_step * sensors::kUtmScanPeriod + 720) / 1440;
         if (t_first + last_beam > end) break;
-        jobs.push_back({v, l, k, t_first});
+        jobs.push_back({v, l, k, t_first, t_first + last_beam});
       }
     }
   }

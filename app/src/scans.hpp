@@ -15,6 +15,7 @@ struct ScanJob {
   std::size_t vehicle, laser;
   std::uint64_t index;
   core::Time t_first;
+  core::Time t_last;  // its last beam's firing time: the scan is complete then
 };
 
 /// One simulated scan, in two parts by who may read them.

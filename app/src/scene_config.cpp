@@ -177,6 +177,20 @@ SceneConfig ReadScene(const YamlReader& r, const std::string& path) {
 
 }  // namespace
 
+std::vector<std::string> SceneWarnings(const SceneConfig& scene) {
+  std::vector<std::string> warnings;
+  for (const VehicleConfig& v : scene.vehicles) {
+    if (!v.navigation || v.navigation->guidance != Guidance::kEstimate) continue;
+    // A UGV's wheel encoders give it a forward speed; nothing yet aids a UAV's
+    // horizontal position (laser odometry comes with the SLAM issue).
+    if (v.kind == "ugv" && v.wheel_encoders) continue;
+    warnings.push_back(scene.file + ": vehicle '" + v.name + "' is guided by its estimate, and nothing aids its " +
+                       "horizontal position (" + (v.kind == "uav" ? "a UAV" : "a UGV without wheel_encoders") +
+                       "): it drifts as free inertial navigation does; set navigation.guidance: truth for a sensor study");
+  }
+  return warnings;
+}
+
 SceneConfig LoadScene(const std::string& path, const std::vector<core::YamlOverride>& overrides) {
   return ParseScene(YamlReader::FileText(path), path, overrides);
 }

@@ -43,6 +43,17 @@ void VehicleMotion::AdvanceTo(core::Time t) {
   }
 }
 
+void VehicleMotion::Step(const std::vector<std::optional<vehicles::FollowedState>>& followed) {
+  if (!fleet_ || fleet_->time() >= end_) return;
+  std::vector<vehicles::FollowedState> by_member;
+  for (std::size_t k = 0; k < fleet_->size(); ++k) {
+    const std::optional<vehicles::FollowedState>& f = followed.at(fleet_vehicle_[k]);
+    by_member.push_back(f ? *f : fleet_->Truth(k));
+  }
+  fleet_->Step(by_member);
+  log_->Record(*fleet_);
+}
+
 std::vector<Fault> VehicleMotion::faults() const {
   std::vector<Fault> all = scripted_faults_;
   if (!fleet_) return all;

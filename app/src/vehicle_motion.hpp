@@ -2,7 +2,9 @@
 // The vehicles' true motion over a run: scripted routes sampled up front,
 // vehicles with a mission stepped by the fleet one physics step at a time.
 // Private to the Simulation.
+#include <algorithm>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,8 +20,14 @@ class VehicleMotion {
   explicit VehicleMotion(const World& world);
   ~VehicleMotion();
 
-  /// Steps the fleet until every truth is final up to t (clamped to the end).
+  /// Steps the fleet, every pilot following its truth, until every truth is
+  /// final up to t (clamped to the end).
   void AdvanceTo(core::Time t);
+  /// One physics step, short of the end: the pilot of vehicle v follows
+  /// `followed[v]` where it is given, else its truth.
+  void Step(const std::vector<std::optional<vehicles::FollowedState>>& followed);
+  /// Up to where the fleet's truth is final: the end for a fleet of none.
+  core::Time physics_time() const { return fleet_ ? std::min(fleet_->time(), end_) : end_; }
   /// Vehicle v's truth (X_NB), final up to the time advanced to, from the time
   /// given to DropTruthBefore.
   const vehicles::Trajectory& truth(std::size_t v) const;

@@ -1,6 +1,7 @@
 #pragma once
 // Where one vehicle's messages go in a run. Private to the runner.
 #include <filesystem>
+#include <optional>
 
 #include "marssim/app/world.hpp"
 #include "marssim/comm/message_sink.hpp"
@@ -13,16 +14,18 @@ namespace marssim::app {
 
 /// Where one vehicle's messages go: its sensor streams, with their true times,
 /// and — in stamp order, through the wire — its message record,
-/// records/<vehicle>.msgs, and its on-board navigation, if it has one.
+/// records/<vehicle>.msgs, and its on-board navigation, if it has one. With no
+/// output folder (a viewer's run) only the navigation hears them.
 class VehicleOutbox : public comm::MessageSink {
  public:
   VehicleOutbox(const VehicleModel& v, const std::filesystem::path& out, OnboardNavigation* navigation)
-      : streams_(v, out / "sensors" / v.name),
-        record_((out / "records" / (v.name + ".msgs")).string()),
-        after_wire_(record_, navigation),
-        true_times_(wire_, navigation) {}
+      : after_wire_(navigation), true_times_(wire_, navigation) {
+    if (out.empty()) return;
+    streams_.emplace(v, out / "sensors" / v.name);
+    after_wire_.record.emplace((out / "records" / (v.name + ".msgs")).string());
+  }
   void Consume(const comm::Delivery& d) override {
-    streams_.Consume(d);
+    if (streams_) streams_->Consume(d);
     in_stamp_order_.Consume(d);
   }
   /// Every message stamped before `watermark` can go on: no earlier one can still come.
@@ -30,21 +33,21 @@ class VehicleOutbox : public comm::MessageSink {
   /// Hands on what is held and closes the files.
   void Close() {
     in_stamp_order_.Flush();
-    record_.Close();
+    if (after_wire_.record) after_wire_.record->Close();
   }
 
  private:
   /// After the wire: the record, then the stack.
   class AfterWire : public comm::MessageSink {
    public:
-    AfterWire(comm::MessageSink& record, OnboardNavigation* navigation) : record_(record), navigation_(navigation) {}
+    explicit AfterWire(OnboardNavigation* navigation) : navigation_(navigation) {}
     void Consume(const comm::Delivery& d) override {
-      record_.Consume(d);
+      if (record) record->Consume(d);
       if (navigation_) navigation_->stack().Consume(d);
     }
+    std::optional<comm::RecordWriter> record;
 
    private:
-    comm::MessageSink& record_;
     OnboardNavigation* navigation_;
   };
   /// Before the wire, which drops true times: each IMU message's, for the estimate's time axis.
@@ -61,8 +64,7 @@ class VehicleOutbox : public comm::MessageSink {
     OnboardNavigation* navigation_;
   };
 
-  SensorRecorder streams_;
-  comm::RecordWriter record_;
+  std::optional<SensorRecorder> streams_;
   AfterWire after_wire_;
   comm::WireLink wire_{after_wire_};
   TrueTimes true_times_;

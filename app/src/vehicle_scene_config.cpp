@@ -95,6 +95,7 @@ sensors::WheelEncoderConfig LoadWheelEncoders(const YamlReader& r) {
 
 NavigationSceneConfig LoadNavigation(const YamlReader& r, double duration_s) {
   NavigationSceneConfig c;
+  c.guidance = r.Choice("guidance", "estimate", {"estimate", "truth"}) == "truth" ? Guidance::kTruth : Guidance::kEstimate;
   c.alignment_s = r.Real("alignment_s", c.alignment_s, 1.0, 86400.0);  // its first still second levels
   if (c.alignment_s >= duration_s) {
     char scene[64];
@@ -215,6 +216,12 @@ VehicleConfig LoadVehicle(const YamlReader& r, double duration_s) {
     v.navigation = LoadNavigation(r.Map("navigation"), duration_s);
     if (!v.imu) r.Fail("navigation", "a vehicle with an 'imu': the on-board navigation integrates it");
     if (v.mission.empty()) r.Fail("navigation", "a vehicle with a 'mission': a scripted trajectory has no body to navigate");
+    // The alignment assumes the vehicle stands still on the ground (estimation/alignment.hpp).
+    const MissionWaypointConfig& start = v.mission.front();
+    if (start.agl_m > 0.0) r.Fail("navigation", "a vehicle that starts on the ground (mission[0].agl_m 0): it aligns standing still");
+    if (v.mission.size() > 1 && start.hold_s < v.navigation->alignment_s) {
+      r.Fail("navigation", "a mission[0].hold_s of at least alignment_s: the vehicle stands still while it aligns");
+    }
   }
   r.Finish();
   return v;

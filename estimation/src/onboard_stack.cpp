@@ -220,8 +220,8 @@ void OnboardStack::Emit(core::Time stamp) {
   s.stamp = stamp;
   s.X_NB = BodyPose(f, config_.mounting);
   const Eigen::Matrix3d C_NB = s.X_NB.linear();
-  const Eigen::Vector3d w_NB_B = BodyAngularRate(f, config_.mounting);
-  s.v_NB_N = f.state().v_NU_N - C_NB * w_NB_B.cross(config_.mounting.X_BU.translation());
+  s.w_NB_B = BodyAngularRate(f, config_.mounting);
+  s.v_NB_N = f.state().v_NU_N - C_NB * s.w_NB_B.cross(config_.mounting.X_BU.translation());
   s.covariance = f.covariance().topLeftCorner<9, 9>();
   s.aligned = AlignedAt(stamp);
   on_solution_(s);

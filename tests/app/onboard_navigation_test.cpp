@@ -1,14 +1,18 @@
 // A vehicle's stack is built from what its designers know: the datasheets, the
 // mounts, the wheels and the start pose its scene gives, the one the fleet
-// starts it in; and with an ADIS16488's errors it navigates the drive scene.
+// starts it in; and with an ADIS16488's errors it navigates the drive scene,
+// steered by what it believes.
 #include "onboard_navigation.hpp"
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
+#include <string>
 
 #include "marssim/app/runner.hpp"
 #include "marssim/app/scene_config.hpp"
@@ -55,13 +59,27 @@ vehicles:
   EXPECT_LT((sim.truth(0).X_NB(0).translation() - c.start_p_OB_N).norm(), 0.01);
 }
 
+/// The last pose's east and north in a TUM file [m].
+Eigen::Vector2d LastEastNorth(const std::string& tum) {
+  const std::string text = marssim::testing::ReadFile(tum);
+  std::istringstream last(text.substr(text.rfind('\n', text.size() - 2) + 1));
+  double t, x, y;
+  last >> t >> x >> y;
+  return {x, y};
+}
+
 // The drive scene with the ADIS16488's turn-on biases: the levelled tilt is off
 // by b/g (2.4° per axis, 1σ, on Mars), and nothing in a straight 19 m drive can
 // see it. The filter must carry that, not run away with it: a coupling that kept
 // the whole accelerometer bias in the specific force let roll and bias feed each
 // other until the estimate turned over (tens of metres and degrees off).
-TEST(OnboardNavigation, AnAdis16488OnTheDriveSceneCarriesItsTiltWithoutRunningAway) {
+// Guided by its estimate, the rover holds what it believes on the drive's line
+// (north 30 m), so its truth is off that line by its estimate's error; a pilot
+// that followed truth would leave the estimate off the line instead.
+TEST(OnboardNavigation, AnAdis16488OnTheDriveSceneCarriesItsTiltAndIsSteeredByIt) {
   SceneConfig scene = LoadScene(marssim::testing::SourceDir() + "/scenes/ugv_navigation_drive.yaml");
+  ASSERT_EQ(scene.vehicles[0].navigation->guidance, Guidance::kEstimate);
+  double largest_truth_off_line = 0.0;
   for (const std::uint64_t seed : {201u, 202u, 203u}) {
     marssim::testing::TempDir dir;
     scene.seed = seed;
@@ -72,7 +90,15 @@ TEST(OnboardNavigation, AnAdis16488OnTheDriveSceneCarriesItsTiltWithoutRunningAw
     std::printf("seed %llu: %s\n", static_cast<unsigned long long>(seed), nav.dump().c_str());
     EXPECT_LT(nav["final_error_percent_of_distance"].get<double>(), 5.0) << seed;
     EXPECT_LT(nav["attitude_rms_deg"].get<double>(), 8.0) << seed;
+    const Eigen::Vector2d truth = LastEastNorth(dir / "run/trajectories/ugv_truth.tum");
+    const Eigen::Vector2d estimate = LastEastNorth(dir / "run/trajectories/ugv_estimate.tum");
+    std::printf("  north at the end: truth %.3f m, estimate %.3f m\n", truth.y(), estimate.y());
+    EXPECT_NEAR(estimate.y(), 30.0, 0.05) << seed;  // the pilot's tracking of what it follows
+    largest_truth_off_line = std::max(largest_truth_off_line, std::abs(truth.y() - 30.0));
   }
+  // Truth leaves the line by the estimate's lateral error, which a pilot that
+  // followed truth would keep within the tracking above.
+  EXPECT_GT(largest_truth_off_line, 0.1);
 }
 
 }  // namespace marssim::app

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -197,6 +198,15 @@ vehicles:
       - {east_north_m: [12, 15], speed_mps: 0.5}
 )";
 
+/// The last line's fields of a TUM file: t, x, y, z, qx, qy, qz, qw.
+std::vector<double> LastTumLine(const std::string& path) {
+  const std::string text = marssim::testing::ReadFile(path);
+  std::istringstream last(text.substr(text.rfind('\n', text.size() - 2) + 1));
+  std::vector<double> fields(8);
+  for (double& f : fields) last >> f;
+  return fields;
+}
+
 }  // namespace
 
 TEST(Simulation, AVehicleNavigatesOnItsOwnMessagesAndTheRunScoresItsEstimate) {
@@ -208,6 +218,39 @@ TEST(Simulation, AVehicleNavigatesOnItsOwnMessagesAndTheRunScoresItsEstimate) {
   EXPECT_LT(nav["final_horizontal_error_m"].get<double>(), 0.02) << nav.dump();
   EXPECT_LT(nav["position_ate_rms_m"].get<double>(), 0.05) << nav.dump();
   EXPECT_GT(summary["vehicles"][0]["distance_travelled_m"].get<double>(), 1.5);
+}
+
+// Closed loop, each vehicle's scans and stack run between the physics steps;
+// with a scripted vehicle beside it, two threads raycast both vehicles' scans
+// at once. The outputs are those of one thread, and a viewer's run, which
+// writes nothing, steers the rover as `run` does.
+TEST(Simulation, AClosedLoopRunIsTheSameOnOneThreadOrTwoAndInAViewer) {
+  TempDir dir;
+  const World w = Build(dir, std::string(kNavigating) + R"(    lasers: [{name: l, mount: turret, turret_period_s: 2}]
+  - name: scripted
+    kind: ugv
+    trajectory: [{t_s: 0, east_north_m: [10, 10]}, {t_s: 7, east_north_m: [12, 10]}]
+    lasers: [{name: l, mount: turret}]
+)");
+  for (const char* threads : {"1", "2"}) {
+    setenv("MARSSIM_THREADS", threads, 1);
+    Simulation(w, dir / threads, false).WriteOutputs();
+  }
+  unsetenv("MARSSIM_THREADS");
+  for (const char* f : {"records/rover.msgs", "records/scripted.msgs", "trajectories/rover_estimate.tum",
+                        "trajectories/rover_truth.tum", "estimates/rover.csv", "maps/merged.bt", "clouds/merged.ply"}) {
+    const std::string one = marssim::testing::ReadFile(dir / (std::string("1/") + f));
+    EXPECT_GT(one.size(), 100u) << f;
+    EXPECT_TRUE(one == marssim::testing::ReadFile(dir / (std::string("2/") + f))) << f;
+  }
+  Simulation viewer(w, "", false);
+  viewer.AdvanceTo(viewer.end());
+  const std::vector<double> run = LastTumLine(dir / "1/trajectories/rover_truth.tum");
+  const Eigen::Vector3d p_M = w.frame.ToMap(viewer.truth(0).X_NB(viewer.end()).translation());
+  EXPECT_DOUBLE_EQ(run[0], core::ToSeconds(viewer.end()));
+  EXPECT_NEAR(p_M.x(), run[1], 1e-6);
+  EXPECT_NEAR(p_M.y(), run[2], 1e-6);
+  EXPECT_NEAR(p_M.z(), run[3], 1e-6);
 }
 
 }  // namespace marssim::app

@@ -181,6 +181,36 @@ TEST(SceneConfig, NavigationNeedsAnImuAMissionAndAnAlignmentShorterThanTheScene)
   e = ErrorOf(Replace(Replace(kMinimal, "kind: ugv", "kind: ugv\n    imu: {model: adis16488}"), "kind: ugv",
                       "kind: ugv\n    navigation: {alignment_s: 0.5}"));
   EXPECT_NE(e.find("alignment_s': expected a number in [1, 86400]"), std::string::npos) << e;
+  e = ErrorOf(Replace(with_imu, "kind: ugv", "kind: ugv\n    navigation: {alignment_s: 3.5}"));  // hold_s 3
+  EXPECT_NE(e.find("'vehicles[0].navigation': a mission[0].hold_s of at least alignment_s"), std::string::npos) << e;
+  const std::string airborne = Replace(Replace(with_imu, "kind: ugv", "kind: uav"), "[10, 10], hold_s: 3", "[10, 10], agl_m: 5, hold_s: 3");
+  e = ErrorOf(Replace(airborne, "kind: uav", "kind: uav\n    navigation: {alignment_s: 2}"));
+  EXPECT_NE(e.find("'vehicles[0].navigation': a vehicle that starts on the ground"), std::string::npos) << e;
+}
+
+// A mission's pilot follows its estimate unless the scene says truth; a
+// vehicle guided by an estimate that nothing aids horizontally is warned about.
+TEST(SceneConfig, GuidanceIsTheEstimateByDefaultAndAnUnaidedOneIsWarnedAbout) {
+  const std::string driven = Replace(Replace(kMinimal, "duration_s: 1", "duration_s: 5"),
+                                     "trajectory: [{t_s: 0, east_north_m: [10, 10]}]",
+                                     "mission: [{east_north_m: [10, 10], hold_s: 3}, {east_north_m: [12, 10]}]");
+  const std::string with_imu = Replace(driven, "kind: ugv", "kind: ugv\n    imu: {model: adis16488}");
+  const auto parse = [](const std::string& text) { return ParseScene(text, "s.yaml"); };
+  const SceneConfig by_default = parse(Replace(with_imu, "kind: ugv", "kind: ugv\n    navigation: {alignment_s: 2}"));
+  EXPECT_EQ(by_default.vehicles[0].navigation->guidance, Guidance::kEstimate);
+  const std::vector<std::string> warnings = SceneWarnings(by_default);
+  ASSERT_EQ(warnings.size(), 1u);  // a UGV without wheel encoders
+  EXPECT_NE(warnings[0].find("vehicle 'ugv' is guided by its estimate"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("a UGV without wheel_encoders"), std::string::npos) << warnings[0];
+  const std::string with_wheels = Replace(with_imu, "kind: ugv", "kind: ugv\n    wheel_encoders: {}");
+  EXPECT_TRUE(SceneWarnings(parse(Replace(with_wheels, "kind: ugv", "kind: ugv\n    navigation: {alignment_s: 2}"))).empty());
+  const SceneConfig by_truth =
+      parse(Replace(with_imu, "kind: ugv", "kind: ugv\n    navigation: {alignment_s: 2, guidance: truth}"));
+  EXPECT_EQ(by_truth.vehicles[0].navigation->guidance, Guidance::kTruth);
+  EXPECT_TRUE(SceneWarnings(by_truth).empty());
+  const std::string e = ErrorOf(Replace(with_imu, "kind: ugv", "kind: ugv\n    navigation: {alignment_s: 2, guidance: gps}"));
+  EXPECT_NE(e.find("guidance"), std::string::npos) << e;
+  EXPECT_NE(e.find("estimate"), std::string::npos) << e;
 }
 
 }  // namespace marssim::app

@@ -18,6 +18,7 @@ void RunCommand(const RunCommandOptions& o) {
   PrepareRunFolder(o.out, o.force);  // before any work, so a bad --out costs nothing
   SceneConfig config = LoadScene(o.scene, o.overrides);
   if (o.seed) config.seed = *o.seed;
+  for (const std::string& w : SceneWarnings(config)) std::cerr << "marssim: warning: " << w << "\n";
   const ProgressLine progress(o.progress);
   const auto start = std::chrono::steady_clock::now();
   auto world_owner = std::make_unique<World>(BuildWorld(config, [&](const char* phase, double done, double total) {

@@ -155,6 +155,7 @@ int View(const ViewOptions& o) {
   if (ec) throw core::InputError(o.screenshot_dir + ": cannot create the screenshot folder (" + ec.message() + ")");
   app::SceneConfig config = app::LoadScene(o.scene);
   if (o.seed) config.seed = *o.seed;
+  for (const std::string& w : app::SceneWarnings(config)) std::cerr << "marssim: warning: " << w << "\n";
   // Input problems first, then the display, then the costly world.
   const char* display = std::getenv("DISPLAY");
   if (display == nullptr || *display == '\0') {

@@ -96,7 +96,12 @@ struct MissionWaypointConfig {
 /// stack aligns standing still at the start, then navigates on its IMU and its
 /// aids, from the messages alone. The run writes the estimate and scores it
 /// against truth; the vehicle is still guided by truth.
+/// What a vehicle's pilot follows: its on-board estimate (a mission's default,
+/// closed loop) or its truth (a sensor study, the estimate only scored).
+enum class Guidance { kEstimate, kTruth };
+
 struct NavigationSceneConfig {
+  Guidance guidance = Guidance::kEstimate;
   double alignment_s = 10.0;       // standing still at the start: hold the first mission waypoint this long
   double position_sigma_m = 0.1;   // 1σ of the known start position, per axis
   double heading_sigma_deg = 1.0;  // 1σ of the known start heading
@@ -149,6 +154,10 @@ struct SceneConfig {
 /// Loads and validates a scene file; any problem is an InputError naming the
 /// file, line, column and key. Relative paths are resolved against the scene's folder.
 /// `overrides` change the file's values first and are checked as strictly.
+/// What a valid scene may still get wrong, one line each: a vehicle guided by
+/// an estimate that nothing aids horizontally drifts as free inertial navigation.
+std::vector<std::string> SceneWarnings(const SceneConfig& scene);
+
 SceneConfig LoadScene(const std::string& path, const std::vector<core::YamlOverride>& overrides = {});
 /// The same, for scene text already in memory; relative paths resolve against
 /// `path`'s folder, and messages name `path`.

@@ -54,6 +54,7 @@ struct NavigationSolution {
   core::Time stamp = 0;
   Eigen::Isometry3d X_NB = Eigen::Isometry3d::Identity();
   Eigen::Vector3d v_NB_N = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w_NB_B = Eigen::Vector3d::Zero();  // the body's bias-corrected turn rate, for a controller
   Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Zero();
   bool aligned = false;  // false while it stands still aligning
 };

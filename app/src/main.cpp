@@ -84,6 +84,7 @@ struct Cli {
   BenchPhysicsOptions bench_physics;
   BenchMappingOptions bench_mapping;
   BenchNavigationOptions bench_navigation;
+  NavigateOptions navigate;
   ImuStaticOptions imu;
   std::string imu_errors = "on";
   std::string allan_file;
@@ -134,6 +135,14 @@ void AddRun(CLI::App& app, Cli& cli) {
   c->add_flag("!--no-progress", cli.run.progress, "No progress line on the terminal");
   c->add_flag("--force", cli.run.force, "Replace an earlier run's outputs in a non-empty --out (removes only what marssim writes)");
   c->callback([&] { RunCommand(cli.run); });
+}
+
+void AddNavigate(CLI::App& app, Cli& cli) {
+  auto* c = app.add_subcommand("navigate", "Run a vehicle's on-board stack again on its message record (docs/outputs.md)");
+  c->add_option("record", cli.navigate.record, "A run's records/<vehicle>.msgs")->required();
+  c->add_option("--out", cli.navigate.out, "Output folder (created)")->required();
+  c->add_flag("--force", cli.navigate.force, "Replace an earlier run's outputs in a non-empty --out (removes only what marssim writes)");
+  c->callback([&] { NavigateCommand(cli.navigate); });
 }
 
 void AddSweep(CLI::App& app, Cli& cli) {
@@ -225,9 +234,12 @@ void AddBench(CLI::App& app, Cli& cli) {
   m->add_option("--scanner", cli.bench_mapping.scanner, "turret (a UGV's turret sweep), uav (a vertical UAV scan) or both")
       ->capture_default_str();
   m->callback([&] { BenchMapping(cli.bench_mapping); });
-  auto* n = b->add_subcommand("navigation", "The on-board INS and navigation filter's cost per simulated second of one vehicle");
+  auto* n = b->add_subcommand("navigation", "The on-board INS and navigation filter's cost per simulated second of one vehicle, and a closed-loop six-vehicle fleet's real-time factor");
   n->add_option("--seconds", cli.bench_navigation.seconds, "Simulated seconds")->check(Bounded(1, 86400))->capture_default_str();
   n->add_option("--imu-rate", cli.bench_navigation.imu_rate_hz, "IMU output rate [Hz]")->check(Bounded(10, 2460))->capture_default_str();
+  n->add_option("--fleet-seconds", cli.bench_navigation.fleet_seconds, "Simulated seconds of the closed-loop six-vehicle fleet")
+      ->check(Bounded(10, 86400))
+      ->capture_default_str();
   n->callback([&] { BenchNavigation(cli.bench_navigation); });
   auto* g = b->add_subcommand("render", "Off-screen frame times of a large DEM with Mesa's software renderer");
   auto* gdem = g->add_option("--dem", cli.bench_render.dem, "DEM file (default: a generated one)");
@@ -276,6 +288,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("marssim ") + MARSSIM_VERSION + " (git " + MARSSIM_GIT_REVISION + ")");
   Cli cli;
   AddRun(app, cli);
+  AddNavigate(app, cli);
   AddSweep(app, cli);
   AddExport(app, cli);
   AddReport(app, cli);

@@ -18,6 +18,7 @@
 #include "marssim/core/error.hpp"
 #include "marssim/core/text_fields.hpp"
 #include "marssim/terrain/dem_io.hpp"
+#include "finished_run.hpp"
 #include "mcap_writer.hpp"
 
 namespace marssim::app {
@@ -304,28 +305,14 @@ void AddTerrain(const fs::path& tif, const Eigen::Vector3d& origin, Channels& ch
   sources->push_back(std::move(source));
 }
 
-Json ReadSummary(const fs::path& run) {
-  std::ifstream in(run / "summary.json");
-  if (!in) throw core::InputError(run.string() + ": not a complete run (no summary.json)");
-  const Json j = Json::parse(in, nullptr, false);
-  if (!j.is_object() || !j.contains("scene_file") || !j.contains("octomap_origin_m")) {
-    throw core::InputError((run / "summary.json").string() + ": not a marssim run summary");
-  }
-  return j;
-}
-
 }  // namespace
 
 McapExport ExportMcap(const std::string& run_dir, const std::string& out,
                       const std::function<void(std::uint16_t, std::uint64_t, const std::string&)>& written) {
   const fs::path run(run_dir);
-  const Json summary = ReadSummary(run);
-  std::vector<core::YamlOverride> overrides;
-  for (const auto& o : summary.value("overrides", Json::array())) overrides.push_back(core::ParseOverride(o.get<std::string>()));
-  const SceneConfig scene = LoadScene(summary["scene_file"].get<std::string>(), overrides);
-  if (summary.contains("scene_hash") && summary["scene_hash"] != scene.hash) {
-    throw core::InputError(scene.file + ": has changed since the run in " + run_dir + " (its scene_hash differs)");
-  }
+  const FinishedRun finished = ReadFinishedRun(run);
+  const Json& summary = finished.summary;
+  const SceneConfig& scene = finished.scene;
   const auto& o = summary["octomap_origin_m"];
   const Eigen::Vector3d origin(o[0].get<double>(), o[1].get<double>(), o[2].get<double>());
 

@@ -28,9 +28,24 @@ void NavigationEvaluator::AddTruth(const vehicles::Waypoint& pose_NB) {
   ScoreReady();
 }
 
-void NavigationEvaluator::AddEstimate(core::Time t, const Eigen::Isometry3d& X_NB, const Eigen::Matrix3d& P) {
-  pending_.push_back({t, X_NB, P});
+void NavigationEvaluator::AddEstimate(const ScoredEstimate& estimate) {
+  pending_.push_back(estimate);
   ScoreReady();
+}
+
+void NavigationEvaluator::NeesSum::Add(const Eigen::Vector3d& e, const Eigen::Matrix3d& P) {
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(P);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.vectorD().array() > 0.0).all()) return;
+  const double nees = e.dot(ldlt.solve(e));
+  sum += nees;
+  ++epochs;
+  if (nees >= kNeesLow && nees <= kNeesHigh) ++in_band;
+}
+
+Nees NavigationEvaluator::NeesSum::Mean() const {
+  if (epochs == 0) return {};
+  const auto n = static_cast<double>(epochs);
+  return {sum / n, static_cast<double>(in_band) / n};
 }
 
 void NavigationEvaluator::ScoreReady() {
@@ -42,12 +57,13 @@ void NavigationEvaluator::ScoreReady() {
 
 void NavigationEvaluator::Finish() {
   if (!truth_) return;
-  for (const Estimate& e : pending_) Score(e);
+  for (const ScoredEstimate& e : pending_) Score(e);
   pending_.clear();
 }
 
-void NavigationEvaluator::Score(const Estimate& e) {
+void NavigationEvaluator::Score(const ScoredEstimate& e) {
   const Eigen::Isometry3d X_true = truth_->X_NB(e.t);
+  const Eigen::Vector3d v_true = truth_->v_NB_N(e.t);
   truth_->DropBefore(e.t);  // estimates come in time order
   const Eigen::Vector3d dp = e.X_NB.translation() - X_true.translation();
   const Eigen::AngleAxisd error(X_true.linear().transpose() * e.X_NB.linear());
@@ -58,14 +74,11 @@ void NavigationEvaluator::Score(const Estimate& e) {
   attitude_sq_ += angle * angle;
   last_error_N_ = dp;
   ++epochs_;
-  ScorePath(X_true, e.X_NB, angle * error.axis());
-  const Eigen::LDLT<Eigen::Matrix3d> P(e.P);
-  if (P.info() == Eigen::Success && P.isPositive() && (P.vectorD().array() > 0.0).all()) {
-    const double nees = dp.dot(P.solve(dp));
-    nees_sum_ += nees;
-    ++nees_epochs_;
-    if (nees >= kNeesLow && nees <= kNeesHigh) ++in_band_;
-  }
+  const Eigen::Vector3d e_B = angle * error.axis();
+  ScorePath(X_true, e.X_NB, e_B);
+  position_nees_.Add(dp, e.P.topLeftCorner<3, 3>());
+  velocity_nees_.Add(e.v_NB_N - v_true, e.P.block<3, 3>(3, 3));
+  attitude_nees_.Add(e_B, e.P.bottomRightCorner<3, 3>());
 }
 
 void NavigationEvaluator::ScorePath(const Eigen::Isometry3d& X_true, const Eigen::Isometry3d& X_estimate,
@@ -107,10 +120,9 @@ NavigationFigures NavigationEvaluator::Figures(double distance_m) const {
   f.position_ate_rms_m = std::sqrt(position_sq_ / n);
   f.vertical_rms_m = std::sqrt(vertical_sq_ / n);
   f.attitude_rms_deg = core::RadToDeg(std::sqrt(attitude_sq_ / n));
-  if (nees_epochs_ > 0) {
-    f.position_nees_mean = nees_sum_ / static_cast<double>(nees_epochs_);
-    f.position_nees_in_band = static_cast<double>(in_band_) / static_cast<double>(nees_epochs_);
-  }
+  f.position_nees = position_nees_.Mean();
+  f.velocity_nees = velocity_nees_.Mean();
+  f.attitude_nees = attitude_nees_.Mean();
   TiltBin second_half;
   for (std::size_t b = static_cast<std::size_t>(0.5 * path_m_ / kTiltBin_m); b < tilt_bins_.size(); ++b) {
     second_half.roll_sq += tilt_bins_[b].roll_sq;

@@ -14,6 +14,22 @@
 namespace marssim::app {
 
 /// How well a vehicle's navigation followed its truth (summary.json: `navigation`).
+/// A NEES's mean over the epochs it was defined at, and the fraction inside its band.
+struct Nees {
+  double mean = 0.0;
+  double in_band = 0.0;
+};
+
+/// What the evaluator scores of one solution, at true time t: the body pose and
+/// velocity in N, and the covariance of [δp, δv] (in N) and of the attitude
+/// error (a rotation vector about B's axes).
+struct ScoredEstimate {
+  core::Time t = 0;
+  Eigen::Isometry3d X_NB = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d v_NB_N = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 9, 9> P = Eigen::Matrix<double, 9, 9>::Identity();
+};
+
 struct NavigationFigures {
   std::size_t epochs = 0;                 // estimates scored
   double final_horizontal_error_m = 0.0;  // at the last estimate
@@ -23,11 +39,11 @@ struct NavigationFigures {
   double position_ate_rms_m = 0.0;        // RMS of the 3-D position error over the epochs
   double vertical_rms_m = 0.0;            // RMS of its vertical part
   double attitude_rms_deg = 0.0;          // RMS of the angle between the believed and the true attitude
-  /// Normalised estimation error squared of the position, δpᵀ·P⁻¹·δp: 3 on
-  /// average for a consistent filter, inside χ²(3)'s two-sided 95 % band
-  /// [0.216, 9.348] in 95 % of the epochs (Bar-Shalom et al. 2001, §5.4).
-  double position_nees_mean = 0.0;
-  double position_nees_in_band = 0.0;     // the fraction of epochs inside that band
+  /// Normalised estimation error squared, eᵀ·P⁻¹·e, of the position, the
+  /// velocity and the attitude: 3 on average for a consistent filter, inside
+  /// χ²(3)'s two-sided 95 % band [0.216, 9.348] in 95 % of the epochs
+  /// (Bar-Shalom et al. 2001, §5.4); with the fraction of epochs inside it.
+  Nees position_nees, velocity_nees, attitude_nees;
   /// Roll and pitch errors (the attitude error about B's x and y axes), RMS over
   /// the epochs of the second half of the path travelled.
   double roll_rms_second_half_deg = 0.0;
@@ -43,19 +59,20 @@ class NavigationEvaluator {
  public:
   /// A truth pose, in time order, as the run records it.
   void AddTruth(const vehicles::Waypoint& pose_NB);
-  /// An estimate of the body pose at true time t with its position covariance
-  /// (in N); scored once the truth reaches t, and the truth before it forgotten.
-  void AddEstimate(core::Time t, const Eigen::Isometry3d& X_NB, const Eigen::Matrix3d& position_covariance);
+  /// Scored once the truth reaches its time, and the truth before it forgotten.
+  void AddEstimate(const ScoredEstimate& estimate);
   /// Scores what is left against the truth held at its end: the run is over.
   void Finish();
   /// `distance_m`: the distance the vehicle travelled.
   NavigationFigures Figures(double distance_m) const;
 
  private:
-  struct Estimate {
-    core::Time t;
-    Eigen::Isometry3d X_NB;
-    Eigen::Matrix3d P;
+  /// A NEES summed over the epochs where its covariance is positive definite.
+  struct NeesSum {
+    double sum = 0.0;
+    std::size_t epochs = 0, in_band = 0;
+    void Add(const Eigen::Vector3d& e, const Eigen::Matrix3d& P);
+    Nees Mean() const;
   };
   /// Roll and pitch errors summed over a metre of path.
   struct TiltBin {
@@ -73,14 +90,15 @@ class NavigationEvaluator {
   };
   /// Scores the estimates the truth has reached, oldest first.
   void ScoreReady();
-  void Score(const Estimate& e);
+  void Score(const ScoredEstimate& e);
   /// `e_B`: the attitude error as a rotation vector about B's axes (x roll, y pitch).
   void ScorePath(const Eigen::Isometry3d& X_true, const Eigen::Isometry3d& X_estimate, const Eigen::Vector3d& e_B);
 
   std::optional<vehicles::Trajectory> truth_;
-  std::deque<Estimate> pending_;
-  std::size_t epochs_ = 0, nees_epochs_ = 0, in_band_ = 0;
-  double position_sq_ = 0.0, vertical_sq_ = 0.0, attitude_sq_ = 0.0, nees_sum_ = 0.0;
+  std::deque<ScoredEstimate> pending_;
+  std::size_t epochs_ = 0;
+  double position_sq_ = 0.0, vertical_sq_ = 0.0, attitude_sq_ = 0.0;
+  NeesSum position_nees_, velocity_nees_, attitude_nees_;
   Eigen::Vector3d last_error_N_ = Eigen::Vector3d::Zero();
   double last_horizontal_sigma_ = 0.0;
   double path_m_ = 0.0;  // along the true positions scored

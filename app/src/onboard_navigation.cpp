@@ -92,6 +92,7 @@ OnboardNavigation::OnboardNavigation(const World& w, std::size_t v, const std::s
   start_X_NB_ = Eigen::Isometry3d::Identity();
   start_X_NB_.linear() = core::RotationFromYawPitchRoll(config.start_heading_rad, 0.0, 0.0);
   start_X_NB_.translation() = config.start_p_OB_N;
+  C_BU_ = config.mounting.X_BU.linear();
   stack_ = std::make_unique<estimation::OnboardStack>(config,
                                                       [this](const estimation::NavigationSolution& s) { OnSolution(s); });
 }
@@ -121,7 +122,10 @@ vehicles::FollowedState OnboardNavigation::Followed(core::Time now) const {
 
 void OnboardNavigation::OnSolution(const estimation::NavigationSolution& s) {
   latest_ = s;
-  evaluator_.AddEstimate(t_true_, s.X_NB, s.covariance.topLeftCorner<3, 3>());
+  // The filter's attitude error is about the IMU's axes; the evaluator's about B's.
+  ScoredEstimate scored{t_true_, s.X_NB, s.v_NB_N, s.covariance};
+  scored.P.bottomRightCorner<3, 3>() = C_BU_ * s.covariance.bottomRightCorner<3, 3>() * C_BU_.transpose();
+  evaluator_.AddEstimate(scored);
   if (!csv_) return;
   tum_->Write({t_true_, s.X_NB});
   const Eigen::Vector3d p_M = w_.frame.ToMap(s.X_NB.translation());

@@ -51,6 +51,7 @@ class OnboardNavigation {
   const World& w_;
   core::Time t_true_ = 0;
   Eigen::Isometry3d start_X_NB_;
+  Eigen::Matrix3d C_BU_;  // the IMU's mount
   std::optional<estimation::NavigationSolution> latest_;
   std::optional<TumWriter> tum_;
   std::string csv_path_;

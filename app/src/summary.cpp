@@ -54,8 +54,11 @@ nlohmann::ordered_json NavigationJson(const NavigationFigures& f) {
   j["position_ate_rms_m"] = f.position_ate_rms_m;
   j["vertical_rms_m"] = f.vertical_rms_m;
   j["attitude_rms_deg"] = f.attitude_rms_deg;
-  j["position_nees_mean"] = f.position_nees_mean;
-  j["position_nees_in_95_band"] = f.position_nees_in_band;
+  for (const auto& [name, nees] : {std::pair{"position", f.position_nees}, std::pair{"velocity", f.velocity_nees},
+                                    std::pair{"attitude", f.attitude_nees}}) {
+    j[std::string(name) + "_nees_mean"] = nees.mean;
+    j[std::string(name) + "_nees_in_95_band"] = nees.in_band;
+  }
   j["roll_rms_second_half_deg"] = f.roll_rms_second_half_deg;
   j["pitch_rms_second_half_deg"] = f.pitch_rms_second_half_deg;
   j["rpe_10m_rms_m"] = f.rpe_10m_rms_m;

@@ -9,6 +9,7 @@
 #include "marssim/comm/wire_link.hpp"
 #include "onboard_navigation.hpp"
 #include "sensor_recorder.hpp"
+#include "true_times.hpp"
 
 namespace marssim::app {
 
@@ -23,6 +24,7 @@ class VehicleOutbox : public comm::MessageSink {
     if (out.empty()) return;
     streams_.emplace(v, out / "sensors" / v.name);
     after_wire_.record.emplace((out / "records" / (v.name + ".msgs")).string());
+    if (navigation) true_times_.file.emplace((out / "records" / (v.name + ".times")).string());
   }
   void Consume(const comm::Delivery& d) override {
     if (streams_) streams_->Consume(d);
@@ -34,6 +36,7 @@ class VehicleOutbox : public comm::MessageSink {
   void Close() {
     in_stamp_order_.Flush();
     if (after_wire_.record) after_wire_.record->Close();
+    if (true_times_.file) true_times_.file->Close();
   }
 
  private:
@@ -50,14 +53,19 @@ class VehicleOutbox : public comm::MessageSink {
    private:
     OnboardNavigation* navigation_;
   };
-  /// Before the wire, which drops true times: each IMU message's, for the estimate's time axis.
+  /// Before the wire, which drops true times: each IMU message's, for the
+  /// estimate's time axis, and into records/<vehicle>.times for `marssim navigate`.
   class TrueTimes : public comm::MessageSink {
    public:
     TrueTimes(comm::MessageSink& wire, OnboardNavigation* navigation) : wire_(wire), navigation_(navigation) {}
     void Consume(const comm::Delivery& d) override {
-      if (navigation_ && d.source == comm::kImuSource && d.t_true) navigation_->SetTrueTime(*d.t_true);
+      if (navigation_ && d.source == comm::kImuSource && d.t_true) {
+        navigation_->SetTrueTime(*d.t_true);
+        if (file) file->Add(*d.t_true);
+      }
       wire_.Consume(d);
     }
+    std::optional<TrueTimesWriter> file;
 
    private:
     comm::MessageSink& wire_;

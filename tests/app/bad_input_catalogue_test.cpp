@@ -163,6 +163,7 @@ std::vector<BadInput> Catalogue() {
       {"BenchMappingZeroSeconds", {"bench", "mapping", "--seconds", "0"}, {}, "--seconds"},
       {"BenchNavigationZeroSeconds", {"bench", "navigation", "--seconds", "0"}, {}, "--seconds"},
       {"BenchNavigationImuRateTooHigh", {"bench", "navigation", "--imu-rate", "5000"}, {}, "--imu-rate"},
+      {"BenchNavigationFleetTooShort", {"bench", "navigation", "--fleet-seconds", "5"}, {}, "--fleet-seconds"},
       {"BenchRenderBadFrame", {"bench", "render", "--frame", "0x0"}, {}, "0x0"},
       {"RenderZeroEvery", {"render", "{D}/s.yaml", "--out", "{D}/out", "--every", "0"}, {{"s.yaml", kGoodScene}}, "--every: '0'"},
       {"RenderBadSize", {"render", "{D}/s.yaml", "--out", "{D}/out", "--size", "10x"}, {{"s.yaml", kGoodScene}}, "10x"},

@@ -364,15 +364,20 @@ TEST(Cli, PresetsListsEveryPresetTheSceneLoaderAccepts) {
 }
 
 // The navigation benchmark runs the filter for the seconds asked, with its aids
-// at 10 Hz, and reports a finite cost.
-TEST(Cli, BenchNavigationCountsItsIntervalsAndUpdates) {
-  const auto r = RunMarssim({"bench", "navigation", "--seconds", "10"});
+// at 10 Hz, and reports a finite cost; then its closed-loop fleet, fault-free.
+TEST(Cli, BenchNavigationCountsItsIntervalsAndUpdatesAndRunsItsFleet) {
+  const auto r = RunMarssim({"bench", "navigation", "--seconds", "10", "--fleet-seconds", "10"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out.substr(r.out.rfind('{')));
+  const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["imu_intervals"].get<int>(), 2000);
   EXPECT_EQ(j["updates"].get<int>(), 2 * 100);
   EXPECT_GT(j["percent_of_one_core"].get<double>(), 0.0);
   EXPECT_LT(j["percent_of_one_core"].get<double>(), 100.0);
+  const auto& fleet = j["closed_loop_fleet"];
+  EXPECT_EQ(fleet["vehicles"].get<int>(), 6);
+  EXPECT_EQ(fleet["sim_s"].get<double>(), 10.0);
+  EXPECT_EQ(fleet["faults"].get<int>(), 0);
+  EXPECT_GT(fleet["real_time_factor"].get<double>(), 0.0);
 }
 
 }  // namespace marssim::app

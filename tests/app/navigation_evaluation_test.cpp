@@ -20,6 +20,17 @@ vehicles::Waypoint Truth(double t_s) {
   return w;
 }
 
+/// An estimate at t_s with position covariance P (velocity and attitude: identity).
+ScoredEstimate Estimate(double t_s, const Eigen::Isometry3d& X, const Eigen::Matrix3d& P,
+                        const Eigen::Vector3d& v_NB_N = Eigen::Vector3d(1.0, 0.0, 0.0)) {
+  ScoredEstimate e;
+  e.t = core::FromSeconds(t_s);
+  e.X_NB = X;
+  e.v_NB_N = v_NB_N;
+  e.P.topLeftCorner<3, 3>() = P;
+  return e;
+}
+
 }  // namespace
 
 TEST(NavigationEvaluator, AnEstimateOneMetreEastIsOneMetreOffWhereverTheTruthIs) {
@@ -30,7 +41,11 @@ TEST(NavigationEvaluator, AnEstimateOneMetreEastIsOneMetreOffWhereverTheTruthIs)
   X.linear() = core::RotZ(core::DegToRad(2.0));
   for (const double t : {0.25, 0.5, 1.5}) {  // the last one waits for the truth to reach it
     X.translation() = Eigen::Vector3d(t, 1.0, 0.0);
-    e.AddEstimate(core::FromSeconds(t), X, Eigen::Matrix3d::Identity());
+    // 0.5 m/s east too fast with a σ of 0.5 m/s; 2° of yaw with a σ of 1°.
+    ScoredEstimate estimate = Estimate(t, X, Eigen::Matrix3d::Identity(), Eigen::Vector3d(1.0, 0.5, 0.0));
+    estimate.P.block<3, 3>(3, 3) *= 0.25;
+    estimate.P.bottomRightCorner<3, 3>() *= std::pow(core::DegToRad(1.0), 2);
+    e.AddEstimate(estimate);
   }
   EXPECT_EQ(e.Figures(10.0).epochs, 2u);
   e.AddTruth(Truth(2.0));
@@ -44,8 +59,11 @@ TEST(NavigationEvaluator, AnEstimateOneMetreEastIsOneMetreOffWhereverTheTruthIs)
   EXPECT_NEAR(f.vertical_rms_m, 0.0, 1e-12);
   EXPECT_NEAR(f.final_horizontal_sigma_m, std::sqrt(2.0), 1e-12);  // P = I
   EXPECT_NEAR(f.attitude_rms_deg, 2.0, 1e-9);
-  EXPECT_NEAR(f.position_nees_mean, 1.0, 1e-12);  // δpᵀ·I⁻¹·δp
-  EXPECT_DOUBLE_EQ(f.position_nees_in_band, 1.0);
+  EXPECT_NEAR(f.position_nees.mean, 1.0, 1e-12);  // δpᵀ·I⁻¹·δp
+  EXPECT_DOUBLE_EQ(f.position_nees.in_band, 1.0);
+  EXPECT_NEAR(f.velocity_nees.mean, 1.0, 1e-12);  // against the true path's 1 m/s north
+  EXPECT_NEAR(f.attitude_nees.mean, 4.0, 1e-9);   // (2°/1°)², about B's z axis
+  EXPECT_DOUBLE_EQ(f.attitude_nees.in_band, 1.0);
 }
 
 TEST(NavigationEvaluator, AnOverconfidentEstimateFallsOutsideTheBandAndNoEstimatesScoreNothing) {
@@ -54,13 +72,17 @@ TEST(NavigationEvaluator, AnOverconfidentEstimateFallsOutsideTheBandAndNoEstimat
   e.AddTruth(Truth(0.0));
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d(0.0, 1.0, 0.0);
-  e.AddEstimate(0, X, 0.01 * Eigen::Matrix3d::Identity());  // 1 m off with a 10 cm σ: NEES 100
-  e.AddEstimate(0, X, Eigen::Matrix3d::Zero());             // no covariance: scored, but no NEES
+  e.AddEstimate(Estimate(0.0, X, 0.01 * Eigen::Matrix3d::Identity()));  // 1 m off with a 10 cm σ: NEES 100
+  ScoredEstimate unsure = Estimate(0.0, X, Eigen::Matrix3d::Zero());     // no covariance: scored, but no NEES
+  unsure.P.setZero();
+  e.AddEstimate(unsure);
   e.Finish();
   const NavigationFigures f = e.Figures(0.0);
   EXPECT_EQ(f.epochs, 2u);
-  EXPECT_NEAR(f.position_nees_mean, 100.0, 1e-9);
-  EXPECT_DOUBLE_EQ(f.position_nees_in_band, 0.0);
+  EXPECT_NEAR(f.position_nees.mean, 100.0, 1e-9);
+  EXPECT_DOUBLE_EQ(f.position_nees.in_band, 0.0);
+  // The truth holds still at its one pose; the estimate moves at 1 m/s with σ 1 m/s.
+  EXPECT_NEAR(f.velocity_nees.mean, 1.0, 1e-12);
   EXPECT_DOUBLE_EQ(f.final_error_percent_of_distance, 0.0);  // no distance travelled
 }
 
@@ -72,7 +94,7 @@ NavigationFigures ScoreStraightPath(const std::function<Eigen::Isometry3d(double
   for (int k = 0; k <= 4000; ++k) {
     const double t = 0.05 * k;
     e.AddTruth(Truth(t));
-    e.AddEstimate(core::FromSeconds(t), believe(t), Eigen::Matrix3d::Identity());
+    e.AddEstimate(Estimate(t, believe(t), Eigen::Matrix3d::Identity()));
   }
   e.Finish();
   return e.Figures(200.0);
@@ -109,8 +131,8 @@ TEST(NavigationEvaluator, TheRelativeErrorOfEachSegmentIsItsMotionsError) {
   NavigationEvaluator short_path;
   short_path.AddTruth(Truth(0.0));
   short_path.AddTruth(Truth(5.0));
-  short_path.AddEstimate(0, Eigen::Isometry3d::Identity(), Eigen::Matrix3d::Identity());
-  short_path.AddEstimate(core::FromSeconds(5.0), Eigen::Isometry3d::Identity(), Eigen::Matrix3d::Identity());
+  short_path.AddEstimate(Estimate(0.0, Eigen::Isometry3d::Identity(), Eigen::Matrix3d::Identity()));
+  short_path.AddEstimate(Estimate(5.0, Eigen::Isometry3d::Identity(), Eigen::Matrix3d::Identity()));
   short_path.Finish();
   EXPECT_DOUBLE_EQ(short_path.Figures(5.0).rpe_10m_rms_m, 0.0);  // no 10 m segment in 5 m
 }

@@ -22,6 +22,25 @@ TEST(Trajectory, StraightLinesAndHoldsAtTheEnds) {
   EXPECT_NEAR(tr.X_NB(core::FromSeconds(99)).translation().x(), 10.0, 1e-12);
 }
 
+// The velocity is each straight line's slope, the next line's on a pose, and
+// zero where the pose is held.
+TEST(Trajectory, VelocityIsTheSlopeOfTheLineAndZeroWhereHeld) {
+  Waypoint a, b, c;
+  b.t = core::FromSeconds(10);
+  b.X_NB.translation() = Eigen::Vector3d(10, 0, 0);
+  c.t = core::FromSeconds(12);
+  c.X_NB.translation() = Eigen::Vector3d(10, 4, -1);
+  Trajectory tr({a, b, c});
+  EXPECT_TRUE(tr.v_NB_N(core::FromSeconds(0)).isApprox(Eigen::Vector3d(1, 0, 0), 1e-12));
+  EXPECT_TRUE(tr.v_NB_N(core::FromSeconds(9.9)).isApprox(Eigen::Vector3d(1, 0, 0), 1e-12));
+  EXPECT_TRUE(tr.v_NB_N(core::FromSeconds(10)).isApprox(Eigen::Vector3d(0, 2, -0.5), 1e-12));
+  EXPECT_EQ(tr.v_NB_N(core::FromSeconds(-1)), Eigen::Vector3d::Zero());
+  EXPECT_EQ(tr.v_NB_N(core::FromSeconds(12)), Eigen::Vector3d::Zero());
+  tr.DropBefore(core::FromSeconds(11));
+  EXPECT_TRUE(tr.v_NB_N(core::FromSeconds(11)).isApprox(Eigen::Vector3d(0, 2, -0.5), 1e-12));
+  EXPECT_THROW(tr.v_NB_N(core::FromSeconds(9)), std::logic_error);
+}
+
 TEST(Trajectory, AppendingLeavesThePastAsItWasAndMovesTheHeldEnd) {
   Waypoint a, b, c;
   b.t = core::FromSeconds(1);

@@ -38,4 +38,13 @@ Eigen::Isometry3d Trajectory::X_NB(core::Time t) const {
   return core::Interpolate(waypoints_[a].X_NB, waypoints_[a + 1].X_NB, s);
 }
 
+Eigen::Vector3d Trajectory::v_NB_N(core::Time t) const {
+  const core::Time first = waypoints_.front().t;
+  if (dropped_ > 0 && t < first) throw std::logic_error("Trajectory::v_NB_N: a time before the poses kept (DropBefore)");
+  if ((dropped_ == 0 && t < first) || t >= waypoints_.back().t) return Eigen::Vector3d::Zero();
+  const std::size_t a = core::BracketTime(waypoints_, t, [](const Waypoint& w) { return w.t; }).a;
+  const Waypoint &from = waypoints_[a], &to = waypoints_[a + 1];
+  return (to.X_NB.translation() - from.X_NB.translation()) / core::ToSeconds(to.t - from.t);
+}
+
 }  // namespace marssim::vehicles

@@ -55,9 +55,11 @@ void BenchPhysics(const BenchPhysicsOptions& options);
 struct BenchNavigationOptions {
   double seconds = 600.0;      // simulated, of one vehicle
   double imu_rate_hz = 200.0;
+  double fleet_seconds = 60.0;  // simulated, of the closed-loop six-vehicle fleet
 };
 /// `marssim bench navigation`: the on-board INS and navigation filter's cost per
-/// simulated second of one vehicle (IMU intervals, and a UGV's aids at 10 Hz).
+/// simulated second of one vehicle (IMU intervals, and a UGV's aids at 10 Hz),
+/// and the closed-loop six-vehicle fleet's physics + navigation real-time factor.
 void BenchNavigation(const BenchNavigationOptions& options);
 
 struct BenchMappingOptions {
@@ -76,6 +78,16 @@ struct RunCommandOptions {
   bool force = false;  // replace an earlier run's outputs in a non-empty --out
 };
 void RunCommand(const RunCommandOptions& options);
+struct NavigateOptions {
+  std::string record;  // RUN/records/<vehicle>.msgs
+  std::string out;
+  bool force = false;  // replace an earlier run's outputs in a non-empty --out
+};
+/// `marssim navigate RECORD --out DIR`: the vehicle's on-board stack run again on
+/// its message record; writes DIR/trajectories/<v>_estimate.tum and
+/// DIR/estimates/<v>.csv, byte for byte the run's.
+void NavigateCommand(const NavigateOptions& options);
+
 /// `marssim check SCENE`: loads and validates the scene (every key, as `run` does
 /// first) and prints what a run would simulate; builds and runs nothing.
 void CheckCommand(const std::string& scene, const std::vector<core::YamlOverride>& overrides);

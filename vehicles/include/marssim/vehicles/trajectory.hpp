@@ -36,6 +36,9 @@ class Trajectory {
 
   /// A std::logic_error for a time before the poses kept since DropBefore.
   Eigen::Isometry3d X_NB(core::Time t) const;
+  /// The body origin's velocity in N at t: the slope of the straight line t is
+  /// on (the next one's on a pose), zero where the pose is held. Same errors.
+  Eigen::Vector3d v_NB_N(core::Time t) const;
   const std::vector<Waypoint>& waypoints() const { return waypoints_; }
 
  private:

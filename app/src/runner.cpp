@@ -46,25 +46,6 @@ void MakeDirs(const std::string& out, bool navigation) {
   }
 }
 
-/// The region the vehicles and their lasers reached, in map coordinates: every
-/// truth position grown by its vehicle's longest laser range and a margin.
-/// truth/terrain.tif covers it rather than the whole DEM.
-terrain::MapRect TouchedRegion(const World& w, const std::vector<TruthStreams>& truths) {
-  constexpr double kMarginM = 10.0;
-  terrain::MapRect r{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-                     std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest()};
-  for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
-    double reach = kMarginM;
-    for (const LaserInstance& l : w.vehicles[v].lasers) reach = std::max(reach, kMarginM + l.model.config().max_range_m);
-    const terrain::MapRect& crossed = truths[v].extent_M();
-    r.west_m = std::min(r.west_m, crossed.west_m - reach);
-    r.east_m = std::max(r.east_m, crossed.east_m + reach);
-    r.south_m = std::min(r.south_m, crossed.south_m - reach);
-    r.north_m = std::max(r.north_m, crossed.north_m + reach);
-  }
-  return r;
-}
-
 }  // namespace
 
 struct Simulation::State {
@@ -246,6 +227,7 @@ void Simulation::State::SenseUntil(Time t) {
   if (ready > next_job) SimulateScans(next_job, ready);
   next_job = ready;
   ReleaseMessages();
+  timer.Lap("navigation");  // the stacks consume what was released
   if (!unmapped_jobs.empty() && unmapped_jobs.back().t_first - unmapped_jobs.front().t_first >= kChunk) MapScans();
   const double whole_s = std::floor(core::ToSeconds(sensed));
   sensed = std::max(sensed, t);

@@ -35,9 +35,6 @@ struct SimulatedScan {
 
 /// Every scan of every laser that ends within the scene, in order of start time.
 std::vector<ScanJob> PlanScans(const World& w);
-/// The longest a scan takes from its first beam to its last: truth must be
-/// final this far past a scan's t_first before it is simulated.
-constexpr core::Time kLongestScan = sensors::kUtmScanPeriod;
 /// One scan, each beam at its firing time from the vehicle's truth, stamped by
 /// its clock; deterministic in (seed, vehicle, laser, index).
 SimulatedScan SimulateScan(const World& w, const vehicles::Trajectory& truth, const sensors::ReadoutClock& clock,

@@ -53,4 +53,20 @@ void TruthStreams::Close() {
   CloseOutputFile(states_, states_path_);
 }
 
+terrain::MapRect TouchedRegion(const World& w, const std::vector<TruthStreams>& truths) {
+  constexpr double kMarginM = 10.0;
+  terrain::MapRect r{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+                     std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest()};
+  for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
+    double reach = kMarginM;
+    for (const LaserInstance& l : w.vehicles[v].lasers) reach = std::max(reach, kMarginM + l.model.config().max_range_m);
+    const terrain::MapRect& crossed = truths[v].extent_M();
+    r.west_m = std::min(r.west_m, crossed.west_m - reach);
+    r.east_m = std::max(r.east_m, crossed.east_m + reach);
+    r.south_m = std::min(r.south_m, crossed.south_m - reach);
+    r.north_m = std::max(r.north_m, crossed.north_m + reach);
+  }
+  return r;
+}
+
 }  // namespace marssim::app

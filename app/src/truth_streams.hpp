@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "marssim/app/outputs.hpp"
+#include "marssim/app/world.hpp"
 #include "marssim/terrain/height_grid.hpp"
 #include "marssim/vehicles/trajectory.hpp"
 
@@ -54,5 +55,10 @@ class TruthStreams {
   double path_length_m_ = 0.0;
   terrain::MapRect extent_M_;
 };
+
+/// The region the vehicles and their lasers reached, in map coordinates: every
+/// truth position grown by its vehicle's longest laser range and a margin.
+/// truth/terrain.tif covers it rather than the whole DEM.
+terrain::MapRect TouchedRegion(const World& w, const std::vector<TruthStreams>& truths);
 
 }  // namespace marssim::app

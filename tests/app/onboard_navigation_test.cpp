@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <string>
 
 #include "marssim/app/runner.hpp"
@@ -59,15 +58,6 @@ vehicles:
   EXPECT_LT((sim.truth(0).X_NB(0).translation() - c.start_p_OB_N).norm(), 0.01);
 }
 
-/// The last pose's east and north in a TUM file [m].
-Eigen::Vector2d LastEastNorth(const std::string& tum) {
-  const std::string text = marssim::testing::ReadFile(tum);
-  std::istringstream last(text.substr(text.rfind('\n', text.size() - 2) + 1));
-  double t, x, y;
-  last >> t >> x >> y;
-  return {x, y};
-}
-
 // The drive scene with the ADIS16488's turn-on biases: the levelled tilt is off
 // by b/g (2.4° per axis, 1σ, on Mars), and nothing in a straight 19 m drive can
 // see it. The filter must carry that, not run away with it: a coupling that kept
@@ -90,11 +80,11 @@ TEST(OnboardNavigation, AnAdis16488OnTheDriveSceneCarriesItsTiltAndIsSteeredByIt
     std::printf("seed %llu: %s\n", static_cast<unsigned long long>(seed), nav.dump().c_str());
     EXPECT_LT(nav["final_error_percent_of_distance"].get<double>(), 5.0) << seed;
     EXPECT_LT(nav["attitude_rms_deg"].get<double>(), 8.0) << seed;
-    const Eigen::Vector2d truth = LastEastNorth(dir / "run/trajectories/ugv_truth.tum");
-    const Eigen::Vector2d estimate = LastEastNorth(dir / "run/trajectories/ugv_estimate.tum");
-    std::printf("  north at the end: truth %.3f m, estimate %.3f m\n", truth.y(), estimate.y());
-    EXPECT_NEAR(estimate.y(), 30.0, 0.05) << seed;  // the pilot's tracking of what it follows
-    largest_truth_off_line = std::max(largest_truth_off_line, std::abs(truth.y() - 30.0));
+    const double truth_north = marssim::testing::LastTumLine(dir / "run/trajectories/ugv_truth.tum")[2];
+    const double estimate_north = marssim::testing::LastTumLine(dir / "run/trajectories/ugv_estimate.tum")[2];
+    std::printf("  north at the end: truth %.3f m, estimate %.3f m\n", truth_north, estimate_north);
+    EXPECT_NEAR(estimate_north, 30.0, 0.05) << seed;  // the pilot's tracking of what it follows
+    largest_truth_off_line = std::max(largest_truth_off_line, std::abs(truth_north - 30.0));
   }
   // Truth leaves the line by the estimate's lateral error, which a pilot that
   // followed truth would keep within the tracking above.

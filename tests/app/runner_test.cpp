@@ -198,15 +198,6 @@ vehicles:
       - {east_north_m: [12, 15], speed_mps: 0.5}
 )";
 
-/// The last line's fields of a TUM file: t, x, y, z, qx, qy, qz, qw.
-std::vector<double> LastTumLine(const std::string& path) {
-  const std::string text = marssim::testing::ReadFile(path);
-  std::istringstream last(text.substr(text.rfind('\n', text.size() - 2) + 1));
-  std::vector<double> fields(8);
-  for (double& f : fields) last >> f;
-  return fields;
-}
-
 }  // namespace
 
 TEST(Simulation, AVehicleNavigatesOnItsOwnMessagesAndTheRunScoresItsEstimate) {
@@ -245,7 +236,7 @@ TEST(Simulation, AClosedLoopRunIsTheSameOnOneThreadOrTwoAndInAViewer) {
   }
   Simulation viewer(w, "", false);
   viewer.AdvanceTo(viewer.end());
-  const std::vector<double> run = LastTumLine(dir / "1/trajectories/rover_truth.tum");
+  const std::vector<double> run = marssim::testing::LastTumLine(dir / "1/trajectories/rover_truth.tum");
   const Eigen::Vector3d p_M = w.frame.ToMap(viewer.truth(0).X_NB(viewer.end()).translation());
   EXPECT_DOUBLE_EQ(run[0], core::ToSeconds(viewer.end()));
   EXPECT_NEAR(p_M.x(), run[1], 1e-6);

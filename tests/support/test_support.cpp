@@ -95,6 +95,14 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
+std::vector<double> LastTumLine(const std::string& path) {
+  const std::string text = ReadFile(path);
+  std::istringstream last(text.substr(text.rfind('\n', text.size() - 2) + 1));
+  std::vector<double> fields(8);
+  for (double& f : fields) last >> f;
+  return fields;
+}
+
 void WriteFile(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;

@@ -36,6 +36,8 @@ std::string SharedDtmDir();
 std::string SourceDir();
 std::string ReadFile(const std::string& path);
 void WriteFile(const std::string& path, const std::string& text);
+/// The fields of a TUM file's last line: t, x, y, z, qx, qy, qz, qw.
+std::vector<double> LastTumLine(const std::string& path);
 /// The message of the core::InputError that `f` throws, or "" when it throws none.
 std::string InputErrorOf(const std::function<void()>& f);
 

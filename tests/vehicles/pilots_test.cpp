@@ -59,6 +59,26 @@ TEST(UgvPilot, SlowsIntoTheLastWaypoint) {
   EXPECT_NEAR(pilot.Control(EastFacingAt(14.5, 0.0), 0.01).forward_speed_mps, 0.6 * 0.5 + 0.05, 1e-9);
 }
 
+// Holding at the start, the wheels are held still whatever yaw rate the pilot
+// is told: a yaw-rate feedback at zero speed dithered them on the gyro's
+// noise, and the on-board stack took the dither for motion. Driving, the same
+// feedback still acts.
+TEST(UgvPilot, HoldingItHoldsItsWheelsStillWhateverItIsTold) {
+  Flat f;
+  VehicleSpec s;
+  s.params = UgvParams{};
+  s = EastLeg(s);
+  FollowedState turning = EastFacingAt(0.0, 0.0);
+  turning.w_WB_W = Eigen::Vector3d(0.0, 0.0, 0.05);
+  s.mission.front().hold_s = 5.0;
+  const UgvCommand held = UgvPilot(f.surface, s).Control(turning, 0.01);
+  EXPECT_EQ(held.forward_speed_mps, 0.0);
+  for (const double w : held.wheel_radps) EXPECT_EQ(w, 0.0);
+  s.mission.front().hold_s = 0.0;
+  const UgvCommand driving = UgvPilot(f.surface, s).Control(turning, 0.01);
+  EXPECT_GT(driving.wheel_radps[0] - driving.wheel_radps[1], 0.01);  // turning back clockwise
+}
+
 TEST(QuadrotorPilot, AtItsTargetAndAtRestItCommandsHoverOnEveryRotor) {
   Flat f;
   VehicleSpec s;

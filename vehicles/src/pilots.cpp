@@ -31,6 +31,11 @@ UgvCommand UgvPilot::Control(const FollowedState& state, double dt) {
   double v = progress_.Advance(q, dt, kUgvArriveM, &s);
   const double dist_end = (path.point(path.segments()) - q).head<2>().norm();
   if (progress_.on_last_leg()) v = std::min(v, 0.6 * dist_end + 0.05);  // slow down into the last waypoint
+  // Holding (a stop on the route, the start, the end): the wheels are held
+  // still, as a rover's brakes hold them; a yaw-rate feedback at zero speed
+  // would only dither them on the gyro's noise, and the dither is no stop to
+  // the on-board stack, which takes its stops from the wheel encoders.
+  if (v == 0.0) return UgvCommand{};
   const Eigen::Vector3d target = path.Ahead(progress_.current_segment(), s, std::max(0.6, 1.5 * v));
   // Pure pursuit: curvature 2·y/L² of the target in body axes (y left).
   const Eigen::Vector2d d = (target - q).head<2>();

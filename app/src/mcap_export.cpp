@@ -232,7 +232,7 @@ std::size_t PlyVertices(std::ifstream& in, const std::string& path) {
 void AddScans(const fs::path& run, const VehicleConfig& v, const Eigen::Vector3d& origin, Channels& ch,
               std::vector<std::unique_ptr<Source>>* sources) {
   if (v.lasers.empty()) return;
-  const fs::path ply = run / "clouds" / (v.name + ".ply");
+  const fs::path ply = run / "clouds" / (v.name + "_truth_poses.ply");  // every scan of the laser CSVs
   auto slices = std::make_shared<std::vector<ScanSlice>>(ScanSlices(run / "sensors" / v.name, v));
   auto in = std::make_shared<std::ifstream>(ply, std::ios::binary);
   std::size_t expected = 0;

@@ -59,6 +59,7 @@ estimation::StackConfig StackConfigFor(const World& w, std::size_t v) {
   s.uncertainty.heading_rad = core::DegToRad(c.navigation->heading_sigma_deg);
   s.alignment_s = c.navigation->alignment_s;
   s.ground_vehicle = m.mission->is_ugv();
+  for (const LaserInstance& l : m.lasers) s.lasers.push_back(l.mount.geometry());
   if (m.wheel_encoders) {
     s.wheels = comm::WheelOdometryGeometry{std::get<vehicles::UgvParams>(m.mission->params).wheel_radius_m,
                                            m.wheel_encoders->counts_per_revolution};
@@ -93,8 +94,9 @@ OnboardNavigation::OnboardNavigation(const World& w, std::size_t v, const std::s
   start_X_NB_.linear() = core::RotationFromYawPitchRoll(config.start_heading_rad, 0.0, 0.0);
   start_X_NB_.translation() = config.start_p_OB_N;
   C_BU_ = config.mounting.X_BU.linear();
-  stack_ = std::make_unique<estimation::OnboardStack>(config,
-                                                      [this](const estimation::NavigationSolution& s) { OnSolution(s); });
+  stack_ = std::make_unique<estimation::OnboardStack>(
+      config, [this](const estimation::NavigationSolution& s) { OnSolution(s); },
+      [this](estimation::PlacedScan&& p) { placed_.push_back(std::move(p)); });
 }
 
 OnboardNavigation::~OnboardNavigation() = default;

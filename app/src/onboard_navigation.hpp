@@ -4,6 +4,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "marssim/app/outputs.hpp"
 #include "marssim/app/world.hpp"
@@ -42,6 +44,10 @@ class OnboardNavigation {
   /// its velocity (messages wait in the stamp-order collator for the scan in
   /// progress, up to 25 ms), or the known start pose before the first.
   vehicles::FollowedState Followed(core::Time now) const;
+  /// The scans its stack placed on its solutions since the last call, in the order they came.
+  std::vector<estimation::PlacedScan> TakePlacedScans() { return std::exchange(placed_, {}); }
+  /// The end of the messages: the scans the solutions did not cover go unplaced.
+  void FinishScans() { stack_->Finish(); }
   /// Closes the files; an InputError when a write failed.
   void Close();
 
@@ -57,6 +63,7 @@ class OnboardNavigation {
   std::string csv_path_;
   OutputFile csv_{nullptr, &std::fclose};
   NavigationEvaluator evaluator_;
+  std::vector<estimation::PlacedScan> placed_;
   std::unique_ptr<estimation::OnboardStack> stack_;
 };
 

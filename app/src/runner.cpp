@@ -21,8 +21,7 @@
 #include "marssim/terrain/dem_io.hpp"
 #include "inertial_sensors.hpp"
 #include "onboard_navigation.hpp"
-#include "reference_products.hpp"
-#include "scans.hpp"
+#include "scan_pipeline.hpp"
 #include "wheel_encoder_sampler.hpp"
 #include "summary.hpp"
 #include "truth_streams.hpp"
@@ -74,15 +73,9 @@ struct Simulation::State {
   std::vector<bool> guided_by_estimate;                  // per vehicle
   bool closed_loop = false;  // some pilot follows its estimate: physics and sensors go one step at a time
   fs::path out;
-  std::vector<ScanJob> jobs;
-  std::size_t next_job = 0;
   Time sensed = 0;  // every sensor has sampled up to here
   Time now = 0;
-  /// Scans simulated and delivered, not yet mapped: mapped a batch at a time.
-  std::vector<ScanJob> unmapped_jobs;
-  std::vector<SimulatedScan> unmapped_scans;
-  std::vector<std::vector<float>> unmapped_distances;
-  std::unique_ptr<ReferenceProducts> products;
+  std::unique_ptr<ScanPipeline> scans;
   std::unique_ptr<ProgressLine> progress;
   PhaseTimer timer;
   std::chrono::steady_clock::time_point wall_start = std::chrono::steady_clock::now();
@@ -105,16 +98,11 @@ struct Simulation::State {
   /// Forgets the truth before what its readers still need: the scans not yet
   /// simulated, the inertial sensors and the caller, who may read it from `caller_from` on.
   void DropTruthNoOneNeeds(Time caller_from);
-  /// Simulates jobs [begin, end), delivers their messages, and keeps them to be mapped.
-  void SimulateScans(std::size_t begin, std::size_t end);
-  /// Maps and adds to the products the scans simulated so far.
-  void MapScans();
   void Write();
   std::vector<CloudOverlap> Overlaps();
 };
 
 Simulation::Simulation(const World& w, const std::string& out_dir, bool progress) : s_(std::make_unique<State>(w)) {
-  s_->jobs = PlanScans(w);
   s_->progress = std::make_unique<ProgressLine>(progress);
   // Every vehicle that navigates does so, in a viewer's run too; with no
   // output folder, only its stack hears its messages.
@@ -145,7 +133,9 @@ Simulation::Simulation(const World& w, const std::string& out_dir, bool progress
       s_->truths.back().Listen([n](const vehicles::Waypoint& p) { n->evaluator().AddTruth(p); });
     }
   }
-  s_->products = std::make_unique<ReferenceProducts>(w, s_->out);
+  std::vector<bool> navigates;
+  for (const auto& n : s_->navigation) navigates.push_back(n != nullptr);
+  s_->scans = std::make_unique<ScanPipeline>(w, s_->out, navigates);
 }
 
 Simulation::~Simulation() = default;
@@ -156,7 +146,7 @@ void Simulation::AdvanceTo(Time t) {
   const Time caller_from = s.now;
   t = std::min(t, end());
   s.RunUntil(t);
-  s.MapScans();
+  s.scans->Map(s.timer);
   s.DropTruthNoOneNeeds(caller_from);
   s.now = std::max(s.now, t);
 }
@@ -187,7 +177,7 @@ std::vector<std::optional<vehicles::FollowedState>> Simulation::State::Guidance(
 }
 
 void Simulation::State::DropTruthNoOneNeeds(Time caller_from) {
-  const Time scans_from = next_job < jobs.size() ? jobs[next_job].t_first : caller_from;
+  const Time scans_from = std::min(scans->next_scan_start(), caller_from);
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
     Time from = std::min(caller_from, scans_from);
     if (outboxes[v]) from = std::min(from, inertial[v].truth_needed_from());
@@ -197,7 +187,7 @@ void Simulation::State::DropTruthNoOneNeeds(Time caller_from) {
 
 void Simulation::State::ReleaseMessages() {
   constexpr Time kNever = std::numeric_limits<Time>::max();
-  const Time scans_until = next_job < jobs.size() ? jobs[next_job].t_first : kNever;
+  const Time scans_until = scans->next_scan_start();
   for (std::size_t v = 0; v < outboxes.size(); ++v) {
     if (!outboxes[v]) continue;
     Time until = std::min(scans_until, inertial[v].emitted_until());
@@ -222,47 +212,18 @@ void Simulation::State::SenseUntil(Time t) {
     }
   }
   timer.Lap("inertial sensors");
-  std::size_t ready = next_job;
-  while (ready < jobs.size() && jobs[ready].t_last <= t) ++ready;
-  if (ready > next_job) SimulateScans(next_job, ready);
-  next_job = ready;
+  scans->SimulateUntil(t, motion, clocks, [this](std::size_t v, const comm::Delivery& d) { Deliver(v, d); }, timer);
   ReleaseMessages();
-  timer.Lap("navigation");  // the stacks consume what was released
-  if (!unmapped_jobs.empty() && unmapped_jobs.back().t_first - unmapped_jobs.front().t_first >= kChunk) MapScans();
+  for (std::size_t v = 0; v < navigation.size(); ++v) {
+    for (auto& p : navigation[v] ? navigation[v]->TakePlacedScans() : std::vector<estimation::PlacedScan>{}) {
+      scans->Resolve(v, std::move(p));
+    }
+  }
+  timer.Lap("navigation");  // the stacks consume what was released, and place their scans
+  scans->MapIfBatchIsFull(timer);
   const double whole_s = std::floor(core::ToSeconds(sensed));
   sensed = std::max(sensed, t);
   if (core::ToSeconds(sensed) >= whole_s + 1.0) progress->Update("sim", core::ToSeconds(sensed), w.config.duration_s, wall());
-}
-
-void Simulation::State::SimulateScans(std::size_t begin, std::size_t end) {
-  const std::size_t first = unmapped_scans.size();
-  unmapped_scans.resize(first + end - begin);
-  unmapped_distances.resize(first + end - begin);
-  core::ParallelFor(end - begin, [&](std::size_t i) {
-    const ScanJob& job = jobs[begin + i];
-    unmapped_scans[first + i] = SimulateScan(w, motion.truth(job.vehicle), clocks[job.vehicle], job);
-    unmapped_distances[first + i] = products->SurfaceDistancesOf(unmapped_scans[first + i]);
-  });
-  timer.Lap("lasers");
-  for (std::size_t i = begin; i < end; ++i) {
-    const ScanJob& job = jobs[i];
-    const SimulatedScan& r = unmapped_scans[first + i - begin];
-    Deliver(job.vehicle, {comm::LaserSource(job.laser), job.t_first, r.scan});
-    if (r.sync) Deliver(job.vehicle, {comm::LaserSource(job.laser), job.t_first, *r.sync});
-    unmapped_jobs.push_back(job);
-  }
-  timer.Lap("writing");
-}
-
-void Simulation::State::MapScans() {
-  if (unmapped_jobs.empty()) return;
-  products->Map(unmapped_jobs, unmapped_scans);
-  timer.Lap("mapping");
-  for (std::size_t i = 0; i < unmapped_jobs.size(); ++i) products->Add(unmapped_jobs[i], unmapped_scans[i], unmapped_distances[i]);
-  unmapped_jobs.clear();
-  unmapped_scans.clear();
-  unmapped_distances.clear();
-  timer.Lap("writing");
 }
 
 Time Simulation::time() const { return s_->now; }
@@ -272,10 +233,12 @@ const World& Simulation::world() const { return s_->w; }
 const vehicles::Trajectory& Simulation::truth(std::size_t vehicle) const { return s_->motion.truth(vehicle); }
 std::vector<Fault> Simulation::faults() const { return s_->motion.faults(); }
 const std::vector<Eigen::Vector3d>& Simulation::cloud_N(std::size_t vehicle) const {
-  return s_->products->vehicle(vehicle).sample.points();
+  return s_->scans->reference().vehicle(vehicle).sample.points();
 }
-const std::vector<std::vector<LatestScan>>& Simulation::latest_scans() const { return s_->products->latest(); }
-const estimation::OccupancyMapper& Simulation::merged_map() const { return s_->products->merged_map(); }
+const std::vector<std::vector<LatestScan>>& Simulation::latest_scans() const { return s_->scans->reference().latest(); }
+const estimation::OccupancyMapper& Simulation::merged_map() const {
+  return s_->scans->own().clouds_and_maps().merged_map();
+}
 
 void Simulation::WriteOutputs() {
   if (s_->out.empty() && !s_->w.vehicles.empty()) {
@@ -296,11 +259,14 @@ void Simulation::State::Write() {
   }
   outboxes.clear();  // closes the sensor streams
   for (TruthStreams& t : truths) t.Close();
-  for (auto& n : navigation) {
-    if (!n) continue;
-    n->Close();
-    n->evaluator().Finish();
+  for (std::size_t v = 0; v < navigation.size(); ++v) {
+    if (!navigation[v]) continue;
+    navigation[v]->FinishScans();
+    for (auto& p : navigation[v]->TakePlacedScans()) scans->Resolve(v, std::move(p));
+    navigation[v]->Close();
+    navigation[v]->evaluator().Finish();
   }
+  scans->Map(timer, true);
   std::vector<Saturation> saturation;
   for (const InertialSensors& s : inertial) {
     for (const Saturation& held : s.saturation()) saturation.push_back(held);
@@ -308,12 +274,15 @@ void Simulation::State::Write() {
   timer.Lap("inertial sensors");
 
   nlohmann::ordered_json summary = SceneJson(w);
+  ReferenceProducts& reference = scans->reference();
+  CloudsAndMaps& own = scans->own().clouds_and_maps();
 
   nlohmann::ordered_json vehicles = nlohmann::ordered_json::array();
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
     const VehicleModel& vi = w.vehicles[v];
-    const VehicleProducts& s = products->vehicle(v);
-    products->WriteVehicle(v);
+    const VehicleProducts& s = reference.vehicle(v);
+    reference.WriteVehicle(v);
+    own.WriteVehicle(v);
     nlohmann::ordered_json j;
     j["name"] = vi.name;
     j["kind"] = vi.kind;
@@ -323,8 +292,10 @@ void Simulation::State::Write() {
     j["surface_distance"] = StatsJson(s.surface.Stats());
     j["surface_distance_terrain"] = StatsJson(s.on_terrain.Stats());
     j["surface_distance_meshes"] = StatsJson(s.on_meshes.Stats());
-    j["map_occupied_voxels"] = products->map(v).occupied_leaf_count();
-    j["map_tiles"] = products->map(v).tiles().size();
+    j["map_occupied_voxels"] = own.map(v).occupied_leaf_count();
+    j["map_tiles"] = own.map(v).tiles().size();
+    j["truth_pose_map_occupied_voxels"] = reference.map(v).occupied_leaf_count();
+    if (const auto placement = scans->own().figures(v)) j["placement"] = PlacementJson(*placement);
     j["evaluation_sample_points"] = s.sample.points().size();
     if (motion.has_mission(v)) AddMissionJson(motion.figures(v), &j);
     if (navigation[v]) j["navigation"] = NavigationJson(navigation[v]->evaluator().Figures(truths[v].path_length_m()));
@@ -336,8 +307,10 @@ void Simulation::State::Write() {
   summary["cloud_overlaps"] = OverlapsJson(w, Overlaps());
   timer.Lap("evaluation");
 
-  products->WriteMerged();
-  summary["merged_map_occupied_voxels"] = products->merged_map().occupied_leaf_count();
+  reference.WriteMerged();
+  own.WriteMerged();
+  summary["merged_map_occupied_voxels"] = own.merged_map().occupied_leaf_count();
+  summary["merged_truth_pose_map_occupied_voxels"] = reference.merged_map().occupied_leaf_count();
   terrain::WriteDem(*w.grid, (out / "truth" / "terrain.tif").string(), "GTiff", TouchedRegion(w, truths));
   if (!w.meshes_M.empty()) {  // an empty PLY would be no mesh at all (mesh readers refuse it)
     terrain::TriangleMesh all_meshes;
@@ -356,7 +329,7 @@ std::vector<CloudOverlap> Simulation::State::Overlaps() {
   const EvaluationConfig& e = w.config.evaluation;
   if (!e.cloud_overlap) return {};
   std::vector<const CloudSample*> samples;
-  for (std::size_t v = 0; v < w.vehicles.size(); ++v) samples.push_back(&products->vehicle(v).sample);
+  for (std::size_t v = 0; v < w.vehicles.size(); ++v) samples.push_back(&scans->reference().vehicle(v).sample);
   return CloudOverlaps(samples, e.overlap_radius_m, e.overlap_min_neighbours, [&](std::size_t done, std::size_t total) {
     progress->Update("evaluation", static_cast<double>(done), static_cast<double>(total), wall(), "pairs");
   });

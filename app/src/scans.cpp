@@ -9,8 +9,7 @@ namespace marssim::app {
 namespace {
 
 using core::Time;
-
-constexpr int kKnotsPerScan = 16;  // pose knots per scan; the pose between them is interpolated
+using estimation::kKnotsPerScan;
 
 }  // namespace
 
@@ -52,17 +51,16 @@ SimulatedScan SimulateScan(const World& w, const vehicles::Trajectory& truth_NB,
   if (laser.mount.is_turret()) {
     out.sync = comm::TurretSync{job.t_first, laser.mount.EncoderAngle(job.t_first), laser.mount.turret_rate_radps()};
   }
-  // The reference: the vehicle's own reconstruction, in truth time on the true poses.
-  const core::PoseTrack reference =
-      estimation::LaserTrack(laser.mount.geometry(), out.sync ? &*out.sync : nullptr, job.t_first, span, kKnotsPerScan,
-                             [&](Time t) { return truth_NB.X_NB(t); });
-  estimation::ProjectScan(scan, reference, &out.points_N);
+  // The reference: the vehicle's own placement, in truth time on the true poses.
+  estimation::PlacedPoints reference = estimation::PlaceScan(laser.mount.geometry(), out.sync ? &*out.sync : nullptr,
+                                                             scan, [&](Time t) { return truth_NB.X_NB(t); });
+  out.points_N = std::move(reference.points_A);
+  out.origin_N = reference.origin_A;
   for (std::size_t k = 0; k < scan.size(); ++k) {
     if (scan.status[k] != comm::BeamStatus::kOk) continue;
     out.normals_N.push_back(scan_truth.normal_N[k]);
     out.surfaces.push_back(scan_truth.surface[k]);
   }
-  out.origin_N = reference.At(job.t_first + span / 2).translation();
   // The vehicle sees readout-unit stamps only; the reference above used truth time.
   out.scan = std::move(scan);
   out.scan.stamp = clock.Stamp(job.t_first);

@@ -44,6 +44,16 @@ void AddMissionJson(const vehicles::MissionFigures& f, nlohmann::ordered_json* j
   (*j)["energy_j"] = f.energy_j;
 }
 
+nlohmann::ordered_json PlacementJson(const PlacementFigures& f) {
+  nlohmann::ordered_json j;
+  j["scans_placed"] = f.scans_placed;
+  j["scans_unplaced"] = f.scans_unplaced;
+  j["points"] = f.points;
+  j["displacement_rms_m"] = f.displacement_rms_m;
+  j["displacement_max_m"] = f.displacement_max_m;
+  return j;
+}
+
 nlohmann::ordered_json NavigationJson(const NavigationFigures& f) {
   nlohmann::ordered_json j;
   j["epochs"] = f.epochs;

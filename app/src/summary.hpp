@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "estimated_products.hpp"
 #include "inertial_sensors.hpp"
 #include "navigation_evaluation.hpp"
 #include "marssim/app/evaluation.hpp"
@@ -37,6 +38,8 @@ nlohmann::ordered_json StatsJson(const ErrorStats& stats);
 /// mission_complete, cross_track_rms_m, cross_track_max_m, energy_j, added to `vehicle`.
 void AddMissionJson(const vehicles::MissionFigures& figures, nlohmann::ordered_json* vehicle);
 nlohmann::ordered_json NavigationJson(const NavigationFigures& figures);
+/// scans_placed, scans_unplaced, points, displacement_rms_m, displacement_max_m.
+nlohmann::ordered_json PlacementJson(const PlacementFigures& figures);
 nlohmann::ordered_json OverlapsJson(const World& world, const std::vector<CloudOverlap>& overlaps);
 nlohmann::ordered_json FaultsJson(const std::vector<Fault>& faults);
 nlohmann::ordered_json SaturationJson(const std::vector<Saturation>& saturation);

@@ -59,10 +59,12 @@ void StackConfig::Validate() const {
   }
 }
 
-OnboardStack::OnboardStack(const StackConfig& config, SolutionSink on_solution)
+OnboardStack::OnboardStack(const StackConfig& config, SolutionSink on_solution, ScanPlacer::Sink on_scan)
     : config_(config),
       gravity_(ValidatedPlanet(config), config.latitude_rad, config.origin_elevation_m),
-      on_solution_(std::move(on_solution)) {}
+      on_solution_(std::move(on_solution)) {
+  if (on_scan) placer_.emplace(config.lasers, std::move(on_scan));
+}
 
 OnboardStack::~OnboardStack() = default;
 
@@ -72,6 +74,15 @@ void OnboardStack::Consume(const comm::Delivery& d) {
   if (const auto* imu = std::get_if<comm::ImuSample>(&d.message)) OnImu(*imu);
   if (const auto* baro = std::get_if<comm::BaroSample>(&d.message)) OnBaro(*baro);
   if (const auto* wheels = std::get_if<comm::WheelEncoderSample>(&d.message)) OnWheels(*wheels);
+  if (!placer_ || d.source < comm::kFirstLaserSource) return;
+  const std::size_t laser = d.source - comm::kFirstLaserSource;
+  if (laser >= config_.lasers.size()) return;  // a laser the stack was not told of
+  if (const auto* scan = std::get_if<comm::LaserScan>(&d.message)) placer_->AddScan(laser, *scan);
+  if (const auto* sync = std::get_if<comm::TurretSync>(&d.message)) placer_->AddSync(laser, *sync);
+}
+
+void OnboardStack::Finish() {
+  if (placer_) placer_->Finish();
 }
 
 bool OnboardStack::AlignedAt(core::Time stamp) const {
@@ -214,7 +225,6 @@ void OnboardStack::OnWheels(const comm::WheelEncoderSample& m) {
 }
 
 void OnboardStack::Emit(core::Time stamp) {
-  if (!on_solution_) return;
   const NavigationFilter& f = fusion_->filter();
   NavigationSolution s;
   s.stamp = stamp;
@@ -224,7 +234,8 @@ void OnboardStack::Emit(core::Time stamp) {
   s.v_NB_N = f.state().v_NU_N - C_NB * s.w_NB_B.cross(config_.mounting.X_BU.translation());
   s.covariance = f.covariance().topLeftCorner<9, 9>();
   s.aligned = AlignedAt(stamp);
-  on_solution_(s);
+  if (placer_) placer_->AddPose(stamp, s.X_NB);
+  if (on_solution_) on_solution_(s);
 }
 
 }  // namespace marssim::estimation

@@ -30,4 +30,15 @@ core::PoseTrack LaserTrack(const comm::LaserMountGeometry& mount, const comm::Tu
   });
 }
 
+PlacedPoints PlaceScan(const comm::LaserMountGeometry& mount, const comm::TurretSync* sync, const comm::LaserScan& scan,
+                       const std::function<Eigen::Isometry3d(core::Time)>& X_AB) {
+  // The beams span beam_count/steps_per_revolution of a mirror revolution.
+  const core::Time span = scan.scan_period * static_cast<core::Time>(scan.size()) / scan.steps_per_revolution;
+  const core::PoseTrack track = LaserTrack(mount, sync, scan.stamp, span, kKnotsPerScan, X_AB);
+  PlacedPoints out;
+  ProjectScan(scan, track, &out.points_A);
+  out.origin_A = track.At(scan.stamp + span / 2).translation();
+  return out;
+}
+
 }  // namespace marssim::estimation

@@ -198,6 +198,16 @@ vehicles:
       - {east_north_m: [12, 15], speed_mps: 0.5}
 )";
 
+/// The navigating rover with a turret laser, and a scripted vehicle with one beside it.
+std::string NavigatingBesideAScript() {
+  return std::string(kNavigating) + R"(    lasers: [{name: l, mount: turret, turret_period_s: 2}]
+  - name: scripted
+    kind: ugv
+    trajectory: [{t_s: 0, east_north_m: [10, 10]}, {t_s: 7, east_north_m: [12, 10]}]
+    lasers: [{name: l, mount: turret}]
+)";
+}
+
 }  // namespace
 
 TEST(Simulation, AVehicleNavigatesOnItsOwnMessagesAndTheRunScoresItsEstimate) {
@@ -211,25 +221,51 @@ TEST(Simulation, AVehicleNavigatesOnItsOwnMessagesAndTheRunScoresItsEstimate) {
   EXPECT_GT(summary["vehicles"][0]["distance_travelled_m"].get<double>(), 1.5);
 }
 
+// A navigating rover's clouds and maps are its own: each scan placed on the
+// poses its stack estimated, and the same whether the run is advanced whole or
+// in steps. The truth-pose references keep every scan; a scripted vehicle,
+// which does not navigate, places its scans on its true poses.
+TEST(Simulation, ANavigatingVehicleMapsOnItsEstimatedPosesAndTheTruthPoseMapsStayAsReferences) {
+  TempDir dir;
+  const World w = Build(dir, NavigatingBesideAScript());
+  ExpectSameWholeAndInSteps(dir, w, 0.31,
+                            {"clouds/rover.ply", "maps/rover.bt", "clouds/merged.ply", "maps/merged.bt",
+                             "clouds/rover_truth_poses.ply", "maps/merged_truth_poses.bt"});
+  const auto summary = nlohmann::json::parse(marssim::testing::ReadFile(dir / "whole/summary.json"));
+  const auto& rover = summary["vehicles"][0];
+  const auto& placement = rover["placement"];
+  // Scans start before the levelling second ends: those the vehicle cannot place.
+  EXPECT_GT(placement["scans_unplaced"].get<int>(), 30) << placement.dump();
+  EXPECT_EQ(placement["scans_placed"].get<int>() + placement["scans_unplaced"].get<int>(), rover["scans"].get<int>());
+  const auto ply_points = [&](const char* f) {
+    const std::string ply = marssim::testing::ReadFile(dir / (std::string("whole/") + f));
+    return (ply.size() - (ply.find("end_header\n") + 11)) / 27;
+  };
+  EXPECT_EQ(ply_points("clouds/rover.ply"), placement["points"].get<std::size_t>());
+  EXPECT_EQ(ply_points("clouds/rover_truth_poses.ply"), rover["points"].get<std::size_t>());
+  // The estimate is good to centimetres over this short drive, not to the bit.
+  EXPECT_GT(placement["displacement_rms_m"].get<double>(), 1e-5) << placement.dump();
+  EXPECT_LT(placement["displacement_rms_m"].get<double>(), 0.1) << placement.dump();
+  EXPECT_FALSE(summary["vehicles"][1].contains("placement"));
+  EXPECT_TRUE(marssim::testing::ReadFile(dir / "whole/clouds/scripted.ply") ==
+              marssim::testing::ReadFile(dir / "whole/clouds/scripted_truth_poses.ply"));
+}
+
 // Closed loop, each vehicle's scans and stack run between the physics steps;
 // with a scripted vehicle beside it, two threads raycast both vehicles' scans
 // at once. The outputs are those of one thread, and a viewer's run, which
 // writes nothing, steers the rover as `run` does.
 TEST(Simulation, AClosedLoopRunIsTheSameOnOneThreadOrTwoAndInAViewer) {
   TempDir dir;
-  const World w = Build(dir, std::string(kNavigating) + R"(    lasers: [{name: l, mount: turret, turret_period_s: 2}]
-  - name: scripted
-    kind: ugv
-    trajectory: [{t_s: 0, east_north_m: [10, 10]}, {t_s: 7, east_north_m: [12, 10]}]
-    lasers: [{name: l, mount: turret}]
-)");
+  const World w = Build(dir, NavigatingBesideAScript());
   for (const char* threads : {"1", "2"}) {
     setenv("MARSSIM_THREADS", threads, 1);
     Simulation(w, dir / threads, false).WriteOutputs();
   }
   unsetenv("MARSSIM_THREADS");
   for (const char* f : {"records/rover.msgs", "records/scripted.msgs", "trajectories/rover_estimate.tum",
-                        "trajectories/rover_truth.tum", "estimates/rover.csv", "maps/merged.bt", "clouds/merged.ply"}) {
+                        "trajectories/rover_truth.tum", "estimates/rover.csv", "maps/merged.bt", "clouds/merged.ply",
+                        "clouds/rover.ply", "maps/rover.bt", "maps/merged_truth_poses.bt"}) {
     const std::string one = marssim::testing::ReadFile(dir / (std::string("1/") + f));
     EXPECT_GT(one.size(), 100u) << f;
     EXPECT_TRUE(one == marssim::testing::ReadFile(dir / (std::string("2/") + f))) << f;

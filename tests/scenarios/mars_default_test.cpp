@@ -18,7 +18,8 @@ TEST(MarsDefaultScene, RunsAndWritesEveryOutput) {
       {"run", marssim::testing::SourceDir() + "/scenes/mars_crater_field.yaml", "--out", dir / "out", "--no-progress"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"summary.json", "clouds/ugv.ply", "clouds/uav.ply", "clouds/merged.ply", "maps/ugv.bt",
-                        "maps/uav.bt", "maps/merged.bt", "trajectories/ugv_truth.tum", "trajectories/uav_truth.tum",
+                        "maps/uav.bt", "maps/merged.bt", "clouds/ugv_truth_poses.ply", "maps/ugv_truth_poses.bt",
+                        "clouds/merged_truth_poses.ply", "maps/merged_truth_poses.bt", "trajectories/ugv_truth.tum", "trajectories/uav_truth.tum",
                         "truth/terrain.tif", "frames/frame_0000_t00000.000.png",
                         "frames/frame_0002_t00020.000.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / ("out/" + std::string(f)))) << f;

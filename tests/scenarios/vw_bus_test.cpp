@@ -115,7 +115,8 @@ TEST_F(VwBus, MapsOpenInOctomapsOwnTools) {
 
 TEST_F(VwBus, SameSceneAndSeedGiveByteIdenticalOutputsWithOneOrTwoThreads) {
   for (const char* f : {"clouds/uav.ply", "clouds/ugv.ply", "clouds/merged.ply", "maps/uav.bt", "maps/ugv.bt",
-                        "maps/merged.bt", "trajectories/uav_truth.tum", "trajectories/ugv_truth.tum",
+                        "maps/merged.bt", "clouds/ugv_truth_poses.ply", "clouds/merged_truth_poses.ply",
+                        "maps/ugv_truth_poses.bt", "maps/merged_truth_poses.bt", "trajectories/uav_truth.tum", "trajectories/ugv_truth.tum",
                         "truth/terrain.tif", "truth/meshes.ply", "sensors/uav/imu.csv", "sensors/uav/baro.csv",
                         "sensors/uav/laser_utm_vertical.csv", "sensors/ugv/imu.csv", "sensors/ugv/baro.csv",
                         "sensors/ugv/turret.csv", "sensors/ugv/laser_utm_turret.csv", "states/uav.csv",
@@ -193,12 +194,20 @@ TEST_F(VwBus, ParkedUgvImuFeelsGravityAndStampsFollowThePpsClock) {
   EXPECT_NEAR((f / n).norm(), 9.81, 0.02 * 9.81);  // within the turn-on bias and scale-factor errors
 }
 
+// The merged cloud holds what the vehicles placed: the UAV, which does not
+// navigate, on its true poses; the UGV every scan its solutions covered. The
+// truth-pose reference holds every point.
 TEST_F(VwBus, MergedCloudIsColouredBySource) {
+  const auto points_of = [](const std::string& ply) { return (ply.size() - (ply.find("end_header\n") + 11)) / 27; };
+  const std::size_t uav = summary_["vehicles"][0]["points"].get<std::size_t>();
+  const auto& ugv = summary_["vehicles"][1];
+  EXPECT_EQ(points_of(ReadFile(*dir_ / "a/clouds/merged_truth_poses.ply")), uav + ugv["points"].get<std::size_t>());
+  // Its first two seconds of scans come before it has levelled (of 12 s).
+  ASSERT_GT(ugv["placement"]["points"].get<std::size_t>(), 0.75 * ugv["points"].get<double>());
   const std::string ply = ReadFile(*dir_ / "a/clouds/merged.ply");
   const auto header_end = ply.find("end_header\n") + 11;
-  const std::size_t n = (ply.size() - header_end) / 27;
-  const std::size_t uav = summary_["vehicles"][0]["points"].get<std::size_t>();
-  ASSERT_EQ(n, uav + summary_["vehicles"][1]["points"].get<std::size_t>());
+  const std::size_t n = points_of(ply);
+  ASSERT_EQ(n, uav + ugv["placement"]["points"].get<std::size_t>());
   const unsigned char* first = reinterpret_cast<const unsigned char*>(ply.data() + header_end + 24);
   const unsigned char* last = reinterpret_cast<const unsigned char*>(ply.data() + header_end + 27 * (n - 1) + 24);
   EXPECT_EQ(first[2], 255);  // the UAV comes first: blue

@@ -43,11 +43,13 @@ class Simulation {
   const vehicles::Trajectory& truth(std::size_t vehicle) const;
   /// Runtime faults so far (vehicles that left the DEM, tipped over or stalled).
   std::vector<Fault> faults() const;
-  /// The vehicle's bounded cloud sample (evaluation.sample_*), append-only; the
-  /// whole cloud streams to clouds/<vehicle>.ply and is not kept.
+  /// The vehicle's bounded cloud sample (evaluation.sample_*) of its truth-pose
+  /// reference, append-only; the whole cloud streams to
+  /// clouds/<vehicle>_truth_poses.ply and is not kept.
   const std::vector<Eigen::Vector3d>& cloud_N(std::size_t vehicle) const;
   /// [vehicle][laser]
   const std::vector<std::vector<LatestScan>>& latest_scans() const;
+  /// The vehicles' own merged map (maps/merged.bt): each scan on the poses its vehicle estimated.
   const estimation::OccupancyMapper& merged_map() const;
 
   /// Clouds, maps, trajectories, truth and summary.json (docs/outputs.md);

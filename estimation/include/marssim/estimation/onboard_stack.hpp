@@ -14,6 +14,7 @@
 #include "marssim/estimation/alignment.hpp"
 #include "marssim/estimation/delayed_fusion.hpp"
 #include "marssim/estimation/navigation_aids.hpp"
+#include "marssim/estimation/scan_placer.hpp"
 
 namespace marssim::estimation {
 
@@ -45,6 +46,7 @@ struct StackConfig {
   double baro_sigma_m = 0.0;               // one reading's altitude noise; 0: no barometer
   double baro_bias_walk = 0.0;             // [m/√s]
   core::Time max_delay = core::FromSeconds(10.0);  // how late an aid may arrive
+  std::vector<comm::LaserMountGeometry> lasers;    // laser k's mount, for placing its scans
   void Validate() const;                   // core::InputError naming the field
 };
 
@@ -62,12 +64,16 @@ struct NavigationSolution {
 class OnboardStack : public comm::MessageSink {
  public:
   using SolutionSink = std::function<void(const NavigationSolution&)>;
-  /// `on_solution` hears the solution after every IMU sample from the levelling on.
-  OnboardStack(const StackConfig& config, SolutionSink on_solution);
+  /// `on_solution` hears the solution after every IMU sample from the levelling
+  /// on; `on_scan` (optional) every laser scan once the solutions cover it,
+  /// placed on them (ScanPlacer).
+  OnboardStack(const StackConfig& config, SolutionSink on_solution, ScanPlacer::Sink on_scan = nullptr);
   ~OnboardStack() override;
   void Consume(const comm::Delivery& delivery) override;
   /// The filter once a still second has levelled it (null before).
   const NavigationFilter* filter() const;
+  /// The end of the messages: hands on the scans still waiting for solutions, unplaced.
+  void Finish();
 
  private:
   void OnImu(const comm::ImuSample& m);
@@ -83,6 +89,7 @@ class OnboardStack : public comm::MessageSink {
   core::LocalGravity gravity_;
   SolutionSink on_solution_;
   std::unique_ptr<DelayedFusion> fusion_;
+  std::optional<ScanPlacer> placer_;
   core::Time first_stamp_ = 0;
   int samples_ = 0;
   Eigen::Vector3d gyro_sum_ = Eigen::Vector3d::Zero(), force_sum_ = Eigen::Vector3d::Zero();

@@ -1,9 +1,8 @@
 #pragma once
 #include <Eigen/Core>
 
-#include <vector>
-
 #include <functional>
+#include <vector>
 
 #include "marssim/comm/laser_mount_geometry.hpp"
 #include "marssim/comm/laser_scan.hpp"
@@ -25,5 +24,19 @@ void ProjectScan(const comm::LaserScan& scan, const core::PoseTrack& X_AL,
 /// `sync` is null for a fixed mount.
 core::PoseTrack LaserTrack(const comm::LaserMountGeometry& mount, const comm::TurretSync* sync, core::Time t0,
                            core::Time span, int knots, const std::function<Eigen::Isometry3d(core::Time)>& X_AB);
+
+/// A scan's valid beams placed in A, and the laser's position at mid-scan.
+struct PlacedPoints {
+  std::vector<Eigen::Vector3d> points_A;
+  Eigen::Vector3d origin_A = Eigen::Vector3d::Zero();
+};
+
+/// The whole chain for one scan on the body poses X_AB(t), in the scan's own
+/// time base: LaserTrack over the scan's beams (kKnotsPerScan knots), then
+/// ProjectScan. The vehicle's placement and the simulator's truth-pose
+/// reference both use it, so that they differ only by the poses.
+constexpr int kKnotsPerScan = 16;  // a UTM scan's 18.75 ms of beams: knots 1.2 ms apart
+PlacedPoints PlaceScan(const comm::LaserMountGeometry& mount, const comm::TurretSync* sync, const comm::LaserScan& scan,
+                       const std::function<Eigen::Isometry3d(core::Time)>& X_AB);
 
 }  // namespace marssim::estimation

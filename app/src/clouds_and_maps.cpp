@@ -1,0 +1,51 @@
+#include "clouds_and_maps.hpp"
+
+#include "marssim/core/parallel.hpp"
+
+namespace marssim::app {
+
+CloudsAndMaps::CloudsAndMaps(const World& w, const std::filesystem::path& out, const std::string& suffix)
+    : w_(w), out_(out), suffix_(suffix) {
+  for (std::size_t k = 0; k <= w.vehicles.size(); ++k) {
+    maps_.emplace_back(w.config.mapping);
+    if (out.empty()) continue;
+    const std::string name = k < w.vehicles.size() ? w.vehicles[k].name : "merged";
+    clouds_.push_back(std::make_unique<PlyStream>((out / "clouds" / (name + suffix + ".ply")).string(), w.frame));
+  }
+}
+
+std::vector<estimation::ScanUpdate> CloudsAndMaps::Add(const std::vector<Scan>& scans) {
+  std::vector<estimation::ScanUpdate> updates(scans.size());
+  if (scans.empty()) return updates;
+  core::ParallelFor(scans.size(), [&](std::size_t i) {
+    if (scans[i].update) return;
+    std::vector<Eigen::Vector3d> p;
+    p.reserve(scans[i].points_N->size());
+    for (const auto& q : *scans[i].points_N) p.push_back(core::MapFrame::NavToWorld(q));
+    updates[i] = maps_.back().ComputeUpdate(core::MapFrame::NavToWorld(*scans[i].origin_N), p, false);
+  });
+  core::ParallelFor(2, [&](std::size_t which) {
+    for (std::size_t i = 0; i < scans.size(); ++i) {
+      maps_[which == 0 ? scans[i].vehicle : maps_.size() - 1].Apply(scans[i].update ? *scans[i].update : updates[i]);
+    }
+  });
+  if (clouds_.empty()) return updates;
+  for (const Scan& s : scans) {
+    const auto rgb = KindColour(w_.vehicles[s.vehicle].kind);
+    clouds_[s.vehicle]->Append(*s.points_N, rgb);
+    clouds_.back()->Append(*s.points_N, rgb);
+  }
+  return updates;
+}
+
+void CloudsAndMaps::WriteVehicle(std::size_t v) {
+  clouds_[v]->Close();
+  maps_[v].WriteBinary((out_ / "maps" / (w_.vehicles[v].name + suffix_ + ".bt")).string());
+}
+
+void CloudsAndMaps::WriteMerged() {
+  clouds_.back()->Close();
+  maps_.back().WriteBinary((out_ / "maps" / ("merged" + suffix_ + ".bt")).string());
+}
+
+}  // namespace marssim::app

@@ -1,0 +1,54 @@
+#pragma once
+// One set of a run's clouds and OctoMaps, made of placed scans: each vehicle's
+// cloud and map and the merged ones. A run keeps two such sets: the vehicles'
+// own (on their estimated poses) and the truth-pose reference. Private to the runner.
+#include <Eigen/Core>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "marssim/app/outputs.hpp"
+#include "marssim/app/world.hpp"
+#include "marssim/estimation/occupancy_mapper.hpp"
+
+namespace marssim::app {
+
+class CloudsAndMaps {
+ public:
+  /// Streams to clouds/<vehicle><suffix>.ply and clouds/merged<suffix>.ply,
+  /// and writes maps/<vehicle><suffix>.bt and maps/merged<suffix>.bt;
+  /// `out` empty: keeps the maps only (a viewer).
+  CloudsAndMaps(const World& world, const std::filesystem::path& out, const std::string& suffix);
+
+  /// A scan placed in N: its laser's position and its points, and its map
+  /// update when another set already computed it from the same placement.
+  struct Scan {
+    std::size_t vehicle;
+    const Eigen::Vector3d* origin_N;
+    const std::vector<Eigen::Vector3d>* points_N;
+    const estimation::ScanUpdate* update = nullptr;
+  };
+  /// Maps scans in the order given: the ray keys of each scan without an update
+  /// in parallel, then the updates applied in order to each vehicle's map and to
+  /// the merged map (different trees, filled in parallel), and appends them to
+  /// the clouds. Returns the updates it computed (empty for those given).
+  std::vector<estimation::ScanUpdate> Add(const std::vector<Scan>& scans);
+
+  const estimation::OccupancyMapper& map(std::size_t v) const { return maps_.at(v); }
+  const estimation::OccupancyMapper& merged_map() const { return maps_.back(); }
+  /// Closes vehicle v's cloud and writes its map.
+  void WriteVehicle(std::size_t v);
+  /// Closes the merged cloud and writes the merged map.
+  void WriteMerged();
+
+ private:
+  const World& w_;
+  std::filesystem::path out_;
+  std::string suffix_;
+  std::vector<std::unique_ptr<PlyStream>> clouds_;  // per vehicle, then the merged one; with an output folder
+  std::vector<estimation::OccupancyMapper> maps_;   // per vehicle, then the merged one
+};
+
+}  // namespace marssim::app

@@ -5,7 +5,9 @@
 # all its errors and the barometer; nothing aids its horizontal position, so
 # that drifts as free inertial navigation does, while the barometer holds its
 # height. Guided by truth (guidance: truth): guided by that estimate it would
-# wander off as its estimate does. summary.json: vehicles[0].navigation
+# wander off as its estimate does. Its clouds and maps are placed on truth too
+# (map_poses: truth): on an estimate kilometres off they would smear into
+# gigabytes of OctoMap. summary.json: vehicles[0].navigation
 # (vertical_rms_m, final_horizontal_error_m against final_horizontal_sigma_m).
 name: uav_survey
 planet: mars
@@ -18,7 +20,7 @@ vehicles:
     kind: uav
     imu: {model: adis16488, rate_hz: 200}
     barometer: {rate_hz: 10}
-    navigation: {alignment_s: 10, guidance: truth}
+    navigation: {alignment_s: 10, guidance: truth, map_poses: truth}
     mission:
       - {east_north_m: [20, 20], hold_s: 11}
       - {east_north_m: [20, 20], agl_m: 10, speed_mps: 1.0}

@@ -94,9 +94,12 @@ OnboardNavigation::OnboardNavigation(const World& w, std::size_t v, const std::s
   start_X_NB_.linear() = core::RotationFromYawPitchRoll(config.start_heading_rad, 0.0, 0.0);
   start_X_NB_.translation() = config.start_p_OB_N;
   C_BU_ = config.mounting.X_BU.linear();
+  estimation::ScanPlacer::Sink on_scan;  // none when the vehicle's maps are placed on truth
+  if (w.config.vehicles[v].navigation->map_on_estimate) {
+    on_scan = [this](estimation::PlacedScan&& p) { placed_.push_back(std::move(p)); };
+  }
   stack_ = std::make_unique<estimation::OnboardStack>(
-      config, [this](const estimation::NavigationSolution& s) { OnSolution(s); },
-      [this](estimation::PlacedScan&& p) { placed_.push_back(std::move(p)); });
+      config, [this](const estimation::NavigationSolution& s) { OnSolution(s); }, std::move(on_scan));
 }
 
 OnboardNavigation::~OnboardNavigation() = default;

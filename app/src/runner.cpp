@@ -134,7 +134,9 @@ Simulation::Simulation(const World& w, const std::string& out_dir, bool progress
     }
   }
   std::vector<bool> navigates;
-  for (const auto& n : s_->navigation) navigates.push_back(n != nullptr);
+  for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
+    navigates.push_back(s_->navigation[v] && w.config.vehicles[v].navigation->map_on_estimate);
+  }
   s_->scans = std::make_unique<ScanPipeline>(w, s_->out, navigates);
 }
 

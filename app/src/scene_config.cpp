@@ -180,13 +180,19 @@ SceneConfig ReadScene(const YamlReader& r, const std::string& path) {
 std::vector<std::string> SceneWarnings(const SceneConfig& scene) {
   std::vector<std::string> warnings;
   for (const VehicleConfig& v : scene.vehicles) {
-    if (!v.navigation || v.navigation->guidance != Guidance::kEstimate) continue;
     // A UGV's wheel encoders give it a forward speed; nothing yet aids a UAV's
     // horizontal position (laser odometry comes with the SLAM issue).
-    if (v.kind == "ugv" && v.wheel_encoders) continue;
-    warnings.push_back(scene.file + ": vehicle '" + v.name + "' is guided by its estimate, and nothing aids its " +
-                       "horizontal position (" + (v.kind == "uav" ? "a UAV" : "a UGV without wheel_encoders") +
-                       "): it drifts as free inertial navigation does; set navigation.guidance: truth for a sensor study");
+    if (!v.navigation || (v.kind == "ugv" && v.wheel_encoders)) continue;
+    const std::string unaided = scene.file + ": vehicle '" + v.name + "' is navigated by an estimate that nothing aids " +
+                                "horizontally (" + (v.kind == "uav" ? "a UAV" : "a UGV without wheel_encoders") +
+                                "), which drifts as free inertial navigation does: ";
+    if (v.navigation->guidance == Guidance::kEstimate) {
+      warnings.push_back(unaided + "it is guided by it; set navigation.guidance: truth for a sensor study");
+    }
+    if (v.navigation->map_on_estimate && !v.lasers.empty()) {
+      warnings.push_back(unaided + "its own clouds and maps are placed on it and smear with the drift; set " +
+                         "navigation.map_poses: truth to keep them on truth");
+    }
   }
   return warnings;
 }

@@ -96,6 +96,7 @@ sensors::WheelEncoderConfig LoadWheelEncoders(const YamlReader& r) {
 NavigationSceneConfig LoadNavigation(const YamlReader& r, double duration_s) {
   NavigationSceneConfig c;
   c.guidance = r.Choice("guidance", "estimate", {"estimate", "truth"}) == "truth" ? Guidance::kTruth : Guidance::kEstimate;
+  c.map_on_estimate = r.Choice("map_poses", "estimate", {"estimate", "truth"}) == "estimate";
   c.alignment_s = r.Real("alignment_s", c.alignment_s, 1.0, 86400.0);  // its first still second levels
   if (c.alignment_s >= duration_s) {
     char scene[64];

@@ -26,18 +26,36 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
   return S;
 }
 
+/// ∂(δp, δv, ψ_U)/∂(ξ_p, ξ_v, ψ_N) at the estimate: δp = ξ_p − [p̂×]·ψ_N,
+/// δv = ξ_v − [v̂×]·ψ_N, ψ_U = C_UN·ψ_N; the biases are the same in both.
+NavigationFilter::Covariance NavigationFilter::StandardFromInvariant() const {
+  const InertialState& s = ins_.state();
+  Covariance J = Covariance::Identity();
+  J.block<3, 3>(kPosition, kAttitude) = -Skew(s.p_OU_N);
+  J.block<3, 3>(kVelocity, kAttitude) = -Skew(s.v_NU_N);
+  J.block<3, 3>(kAttitude, kAttitude) = s.q_NU.toRotationMatrix().transpose();
+  return J;
+}
+
 NavigationFilter::NavigationFilter(const core::LocalGravity& gravity, const ImuNoiseFigures& imu,
                                    const InertialState& initial, const Covariance& P0, double baro_bias_walk,
                                    const Eigen::Vector3d& initial_gyro_bias, const Eigen::Vector3d& initial_accel_bias)
     : ins_(gravity, initial),
       imu_(imu),
       baro_bias_walk_(baro_bias_walk),
-      P_(P0),
       b_g_(initial_gyro_bias),
-      b_a_(initial_accel_bias) {}
+      b_a_(initial_accel_bias) {
+  const Covariance J_inverse = StandardFromInvariant().inverse();
+  P_ = J_inverse * P0 * J_inverse.transpose();
+}
 
-void NavigationFilter::Still(const Eigen::Vector3d& mean_f_U) {
-  if (!still_) still_force_U_ = mean_f_U - b_a_;
+NavigationFilter::Covariance NavigationFilter::covariance() const {
+  const Covariance J = StandardFromInvariant();
+  return J * P_ * J.transpose();
+}
+
+void NavigationFilter::Still() {
+  if (!still_) still_C_NU_ = ins_.state().q_NU.toRotationMatrix();
   still_ = true;
 }
 
@@ -49,48 +67,56 @@ void NavigationFilter::Propagate(const ImuIncrement& raw) {
   w_U_ = corrected.dtheta_rad / tau;
   f_U_ = corrected.dv_mps / tau;
   const Block3 C_NU = ins_.state().q_NU.toRotationMatrix();
-  const Eigen::Vector3d p = ins_.state().p_OU_N;
+  const Eigen::Vector3d p = ins_.state().p_OU_N, v = ins_.state().v_NU_N;
   ins_.Propagate(corrected);
 
-  const Eigen::Vector3d& w_IN = ins_.gravity().w_IN_N();
-  // The specific force in the attitude-error coupling. At rest only
-  // [f_U×]·ψ + δb_a is observable, and the filter must keep that null space
-  // still: were f_U to follow the sample noise, the lag of a low-pass behind a
-  // braking vehicle, or the bias estimate as zero-velocity updates move it, the
-  // null space would turn with every step and the filter would come to believe
-  // it sees the tilt (and through it the heading) apart from the bias (Huang,
-  // Mourikis & Roumeliotis 2010: hold the linearisation point, a first-estimate
-  // Jacobian). So while still the coupling keeps the force the stop began with.
-  // In motion the bias-corrected sample is the best linearisation point; a
-  // coupling that kept the whole turn-on bias (16 mg, 4 % of Mars' g) would read
-  // a wrong tilt out of every lateral-velocity aid, and the roll runs away.
-  const Eigen::Vector3d f_coupling = still_ ? still_force_U_ : f_U_;
+  const Eigen::Vector3d& w = ins_.gravity().w_IN_N();
+  const Eigen::Vector3d g = ins_.gravity().g_N(p);
+  const Block3 G = GravityGradient(ins_.gravity(), p), W = Skew(w), V = Skew(v), Pp = Skew(p);
+  // The biases enter through the attitude. While still the coupling keeps the
+  // attitude the stop began with, so that the one combination of tilt and
+  // accelerometer bias a stop cannot see, ψ_N = t with δb_a = C_UN·[g×]·t, stays
+  // unseen as zero-velocity updates nudge the estimate (Huang, Mourikis &
+  // Roumeliotis 2010: hold the linearisation point, a first-estimate Jacobian).
+  const Block3 C_b = still_ ? still_C_NU_ : C_NU;
   Covariance F = Covariance::Zero();
   F.block<3, 3>(kPosition, kVelocity) = Block3::Identity();
-  F.block<3, 3>(kVelocity, kPosition) = GravityGradient(ins_.gravity(), p);
-  F.block<3, 3>(kVelocity, kVelocity) = -2.0 * Skew(w_IN);
-  F.block<3, 3>(kVelocity, kAttitude) = -C_NU * Skew(f_coupling);
-  F.block<3, 3>(kVelocity, kAccelBias) = -C_NU;
-  F.block<3, 3>(kAttitude, kAttitude) = -Skew(w_U_);
-  F.block<3, 3>(kAttitude, kGyroBias) = -Block3::Identity();
+  F.block<3, 3>(kPosition, kAttitude) = -Pp * W;
+  F.block<3, 3>(kPosition, kGyroBias) = -Pp * C_b;
+  F.block<3, 3>(kVelocity, kPosition) = G;
+  F.block<3, 3>(kVelocity, kVelocity) = -2.0 * W;
+  // No specific force here: a right-invariant error's dynamics do not depend on
+  // what the vehicle does, only on gravity and the planet's turn (Barrau &
+  // Bonnabel 2017, eq. 21, with the planet-fixed terms of Groves eq. 14.63).
+  F.block<3, 3>(kVelocity, kAttitude) = Skew(g) + 2.0 * W * V - 2.0 * Skew(w.cross(v)) - V * W - G * Pp;
+  F.block<3, 3>(kVelocity, kGyroBias) = -V * C_b;
+  F.block<3, 3>(kVelocity, kAccelBias) = -C_b;
+  F.block<3, 3>(kAttitude, kAttitude) = -W;
+  F.block<3, 3>(kAttitude, kGyroBias) = -C_b;
   const Covariance Phi = Covariance::Identity() + F * tau + 0.5 * (F * F) * (tau * tau);
 
-  // White-noise spectral densities (isotropic, so C_NU·Q·C_NUᵀ = Q).
-  StateVector q = StateVector::Zero();
+  // White-noise spectral densities; the IMU's noise reaches the invariant
+  // errors through L = ∂ξ̇/∂(n_g, n_a): ψ̇ = −C·n_g, ξ̇_v = −[v̂×]·C·n_g − C·n_a,
+  // ξ̇_p = −[p̂×]·C·n_g (isotropic noise, so C·Q·Cᵀ = Q).
   const double vrw = imu_.accel_noise_density, arw = imu_.gyro_noise_density;
   const double bg = imu_.gyro_bias_instability, ba = imu_.accel_bias_instability, T = imu_.bias_wander_time_s;
+  Eigen::Matrix<double, kStates, 3> L_g = Eigen::Matrix<double, kStates, 3>::Zero();
+  L_g.block<3, 3>(kPosition, 0) = -Pp;
+  L_g.block<3, 3>(kVelocity, 0) = -V;
+  L_g.block<3, 3>(kAttitude, 0) = -Block3::Identity();
+  StateVector q = StateVector::Zero();
   q.segment<3>(kVelocity).setConstant(vrw * vrw);
-  q.segment<3>(kAttitude).setConstant(arw * arw);
   q.segment<3>(kGyroBias).setConstant(2.0 * bg * bg / T);
   q.segment<3>(kAccelBias).setConstant(2.0 * ba * ba / T);
   q(kBaroBias) = baro_bias_walk_ * baro_bias_walk_;
-  const Covariance Q = q.asDiagonal();
+  const Covariance Q = Covariance(q.asDiagonal()) + (arw * arw) * L_g * L_g.transpose();
   // Trapezoidal discretisation of the process noise (Groves eq. 3.46 to first order in Φ).
   P_ = Phi * P_ * Phi.transpose() + 0.5 * (Phi * Q * Phi.transpose() + Q) * tau;
   P_ = 0.5 * (P_ + P_.transpose()).eval();
 }
 
-double NavigationFilter::Update(const Eigen::VectorXd& y, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R) {
+double NavigationFilter::Update(const Eigen::VectorXd& y, const Eigen::MatrixXd& H_standard, const Eigen::MatrixXd& R) {
+  const Eigen::MatrixXd H = H_standard * StandardFromInvariant();
   const Eigen::MatrixXd PHt = P_ * H.transpose();
   const Eigen::MatrixXd S = H * PHt + R;
   const Eigen::LDLT<Eigen::MatrixXd> S_ldlt(S);
@@ -101,25 +127,15 @@ double NavigationFilter::Update(const Eigen::VectorXd& y, const Eigen::MatrixXd&
   P_ = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
   P_ = 0.5 * (P_ + P_.transpose()).eval();
 
-  // In motion the reset turns the axes ψ is taken in: the estimate's own, which
-  // the correction turns by δψ̂, so the error's covariance turns with them,
-  // exp(−[δψ̂×]). Without it the one direction no aid can see, a turn of the
-  // whole solution about the plumb line (ψ = C_UN·ĝ in these axes), would slip
-  // out of the covariance's unobservable part a little at each correction, and
-  // a straight drive would make the heading falsely certain (Huang et al. 2010's
-  // inconsistency again: on the 200 m course with an ideal IMU its σ fell from
-  // 1° to 0.55° in 30 s without this, and stays at 0.99° with it). While still
-  // the tilt–bias combination is what must stay unseen, and it lives in the
-  // case's axes with the held force (see Propagate): the covariance stays put.
-  if (!still_) {
-    const Block3 turn = RotationVectorToQuaternion(-dx.segment<3>(kAttitude)).toRotationMatrix();
-    P_.middleRows<3>(kAttitude) = (turn * P_.middleRows<3>(kAttitude)).eval();
-    P_.middleCols<3>(kAttitude) = (P_.middleCols<3>(kAttitude) * turn.transpose()).eval();
-  }
+  // The correction multiplies the estimate from the left, X̂ ← exp(ξ̂)·X̂: the
+  // whole pose and velocity turn about O by ψ̂_N, then shift. The invariant
+  // error's reset is the identity to first order, so no aid turns the one
+  // direction none can see, a turn of the whole solution about the plumb line.
   InertialState& s = ins_.mutable_state();
-  s.p_OU_N += dx.segment<3>(kPosition);
-  s.v_NU_N += dx.segment<3>(kVelocity);
-  s.q_NU = (s.q_NU * RotationVectorToQuaternion(dx.segment<3>(kAttitude))).normalized();
+  const Eigen::Quaterniond turn = RotationVectorToQuaternion(dx.segment<3>(kAttitude));
+  s.p_OU_N = turn * s.p_OU_N + dx.segment<3>(kPosition);
+  s.v_NU_N = turn * s.v_NU_N + dx.segment<3>(kVelocity);
+  s.q_NU = (turn * s.q_NU).normalized();
   b_g_ += dx.segment<3>(kGyroBias);
   b_a_ += dx.segment<3>(kAccelBias);
   b_h_ += dx(kBaroBias);

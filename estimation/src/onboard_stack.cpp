@@ -144,17 +144,17 @@ void OnboardStack::OnImu(const comm::ImuSample& m) {
   fusion_->Propagate(m.stamp, {m.gyro_radps * tau, m.accel_mps2 * tau, tau});
   if (window_samples_ * tau + 0.5 * tau >= kAidPeriodS) {
     const bool aligning = !AlignedAt(m.stamp);
-    const Eigen::Vector3d mean_w = gyro_sum_ / window_samples_, mean_f = force_sum_ / window_samples_;
+    const Eigen::Vector3d mean_w = gyro_sum_ / window_samples_;
     const double zaru_sigma = config_.imu.gyro_noise_density / std::sqrt(window_samples_ * tau);
     if (aligning) {
-      fusion_->Measure(m.stamp, [mean_w, mean_f, zaru_sigma](NavigationFilter& f) {
-        f.Still(mean_f);
+      fusion_->Measure(m.stamp, [mean_w, zaru_sigma](NavigationFilter& f) {
+        f.Still();
         ZeroVelocity(f, kStillSigmaMps);
         ZeroAngularRate(f, mean_w, zaru_sigma);
       });
     } else if (config_.wheels) {
       // The encoders decide (OnWheels) whether this was a stop; they also carry the NHC.
-      still_candidate_ = StillCandidate{window_start_, m.stamp, mean_w, mean_f, zaru_sigma};
+      still_candidate_ = StillCandidate{window_start_, m.stamp, mean_w, zaru_sigma};
     } else {
       // Without encoders nothing tells a stop: the vehicle is taken to move.
       const StackConfig& c = config_;  // the stack owns the fusion that keeps this update
@@ -193,7 +193,7 @@ void OnboardStack::OnWheels(const comm::WheelEncoderSample& m) {
     if (wheels_moved_ <= still_candidate_->start) {
       const StillCandidate c = *still_candidate_;
       fusion_->Measure(c.end, [c](NavigationFilter& f) {
-        f.Still(c.mean_force_U);
+        f.Still();
         ZeroVelocity(f, kStillSigmaMps);
         ZeroAngularRate(f, c.mean_gyro_U, c.zaru_sigma);
       });

@@ -188,8 +188,9 @@ TEST(SceneConfig, NavigationNeedsAnImuAMissionAndAnAlignmentShorterThanTheScene)
   EXPECT_NE(e.find("'vehicles[0].navigation': a vehicle that starts on the ground"), std::string::npos) << e;
 }
 
-// A mission's pilot follows its estimate unless the scene says truth; a
-// vehicle guided by an estimate that nothing aids horizontally is warned about.
+// A mission's pilot follows its estimate unless the scene says truth, and its
+// maps are placed on it unless the scene says truth; a vehicle guided by, or
+// mapping on, an estimate that nothing aids horizontally is warned about.
 TEST(SceneConfig, GuidanceIsTheEstimateByDefaultAndAnUnaidedOneIsWarnedAbout) {
   const std::string driven = Replace(Replace(kMinimal, "duration_s: 1", "duration_s: 5"),
                                      "trajectory: [{t_s: 0, east_north_m: [10, 10]}]",
@@ -198,19 +199,28 @@ TEST(SceneConfig, GuidanceIsTheEstimateByDefaultAndAnUnaidedOneIsWarnedAbout) {
   const auto parse = [](const std::string& text) { return ParseScene(text, "s.yaml"); };
   const SceneConfig by_default = parse(Replace(with_imu, "kind: ugv", "kind: ugv\n    navigation: {alignment_s: 2}"));
   EXPECT_EQ(by_default.vehicles[0].navigation->guidance, Guidance::kEstimate);
+  EXPECT_TRUE(by_default.vehicles[0].navigation->map_on_estimate);
   const std::vector<std::string> warnings = SceneWarnings(by_default);
-  ASSERT_EQ(warnings.size(), 1u);  // a UGV without wheel encoders
-  EXPECT_NE(warnings[0].find("vehicle 'ugv' is guided by its estimate"), std::string::npos) << warnings[0];
+  ASSERT_EQ(warnings.size(), 2u);  // a UGV without wheel encoders, guided by it and mapping on it
+  EXPECT_NE(warnings[0].find("vehicle 'ugv' is navigated by an estimate that nothing aids"), std::string::npos) << warnings[0];
   EXPECT_NE(warnings[0].find("a UGV without wheel_encoders"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("it is guided by it"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[1].find("navigation.map_poses: truth"), std::string::npos) << warnings[1];
   const std::string with_wheels = Replace(with_imu, "kind: ugv", "kind: ugv\n    wheel_encoders: {}");
   EXPECT_TRUE(SceneWarnings(parse(Replace(with_wheels, "kind: ugv", "kind: ugv\n    navigation: {alignment_s: 2}"))).empty());
   const SceneConfig by_truth =
       parse(Replace(with_imu, "kind: ugv", "kind: ugv\n    navigation: {alignment_s: 2, guidance: truth}"));
   EXPECT_EQ(by_truth.vehicles[0].navigation->guidance, Guidance::kTruth);
-  EXPECT_TRUE(SceneWarnings(by_truth).empty());
+  EXPECT_EQ(SceneWarnings(by_truth).size(), 1u);  // its maps still smear
+  const SceneConfig all_truth = parse(
+      Replace(with_imu, "kind: ugv", "kind: ugv\n    navigation: {alignment_s: 2, guidance: truth, map_poses: truth}"));
+  EXPECT_FALSE(all_truth.vehicles[0].navigation->map_on_estimate);
+  EXPECT_TRUE(SceneWarnings(all_truth).empty());
   const std::string e = ErrorOf(Replace(with_imu, "kind: ugv", "kind: ugv\n    navigation: {alignment_s: 2, guidance: gps}"));
   EXPECT_NE(e.find("guidance"), std::string::npos) << e;
   EXPECT_NE(e.find("estimate"), std::string::npos) << e;
+  const std::string m = ErrorOf(Replace(with_imu, "kind: ugv", "kind: ugv\n    navigation: {alignment_s: 2, map_poses: gps}"));
+  EXPECT_NE(m.find("map_poses"), std::string::npos) << m;
 }
 
 }  // namespace marssim::app

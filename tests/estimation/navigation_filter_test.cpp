@@ -56,7 +56,7 @@ TEST(NavigationFilter, StaticAlignmentFindsTheGyroBiasesAndOwnsTheTiltItCannotSe
     u.heading_rad = 2.0 * kDeg;
     const AlignmentPrior prior = CoarseAlignment(w_mean, f_mean, 1.0, 0.5 + 1.0 * kDeg, Eigen::Vector3d::Zero(), u, fig, gravity);
     NavigationFilter filter(gravity, fig, prior.state, prior.covariance, 0.0, prior.gyro_bias, prior.accel_bias);
-    filter.Still(f_mean);
+    filter.Still();
     Eigen::Vector3d gyro_sum = Eigen::Vector3d::Zero();
     for (int k = 1; k <= 200 * 120; ++k) {
       const ImuIncrement raw = imu.Corrupt(ideal);
@@ -144,7 +144,7 @@ TEST(NavigationFilter, NonHolonomicConstraintsAndOdometryHoldTheDriveToAPercent)
       gyro_sum += raw.dtheta_rad / tau;
       if ((k + 1) % 20 != 0) continue;
       if (t <= 20.0) {
-        filter.Still(f_mean);
+        filter.Still();
         ZeroVelocity(filter, 0.001);
         ZeroAngularRate(filter, gyro_sum / 20.0, fig.gyro_noise_density / std::sqrt(0.1));
       } else {
@@ -165,6 +165,73 @@ TEST(NavigationFilter, NonHolonomicConstraintsAndOdometryHoldTheDriveToAPercent)
                 static_cast<unsigned long long>(seed), distance, e.norm(), 100 * e.norm() / distance, sigma, nees_sum / epochs);
     EXPECT_LT(e.norm(), 0.01 * distance) << seed;
     EXPECT_LT(e.norm(), 3 * sigma) << seed;
+  }
+}
+
+// A straight drive cannot show the heading: no aid here sees a turn of the
+// whole solution about the plumb line. Aligned for 20 s with the ADIS16488's
+// errors (the levelled tilt b/g off by degrees), then driven 60 m north on
+// the non-holonomic constraints and odometry: the heading's σ never falls
+// below what the alignment left (less 1 %), and the heading's error stays
+// inside it. (With the attitude error in U and its reset turned by each
+// correction, the σ fell while the tilt was being corrected.)
+TEST(NavigationFilter, AStraightDriveLeavesTheHeadingAsUncertainAsTheAlignmentDid) {
+  const core::LocalGravity gravity(core::Mars(), 0.3, 0.0);
+  const ImuNoiseFigures fig = Adis16488();
+  const double tau = 0.005;
+  auto along = [](double t) {
+    const double x = std::clamp((t - 20) / 5, 0.0, 1.0);
+    return t < 20 ? 0.0 : 2.5 * (x * x * x - 0.5 * x * x * x * x) + (t > 25 ? 0.5 * (t - 25) : 0.0);
+  };
+  const Motion drive{[](double) { return Eigen::Matrix3d::Identity(); },
+                     [=](double t) { return Eigen::Vector3d(along(t), 0.0, 0.0); }};
+  for (const std::uint64_t seed : {7u, 8u, 9u}) {
+    NoisyImu imu(fig, seed);
+    core::RandomStream odometry_noise(seed + 100);
+    Eigen::Vector3d w_mean = Eigen::Vector3d::Zero(), f_mean = Eigen::Vector3d::Zero();
+    int k = 0;
+    for (; k < 200; ++k) {
+      const ImuIncrement raw = imu.Corrupt(IdealIncrement(drive, gravity, k * tau, tau, 1));
+      w_mean += raw.dtheta_rad / tau / 200.0;
+      f_mean += raw.dv_mps / tau / 200.0;
+    }
+    InitialUncertainty u;
+    u.heading_rad = 1.0 * kDeg;
+    const AlignmentPrior prior = CoarseAlignment(w_mean, f_mean, 1.0, 0.0, drive.p_OU_N(k * tau), u, fig, gravity);
+    NavigationFilter filter(gravity, fig, prior.state, prior.covariance, 0.0, prior.gyro_bias, prior.accel_bias);
+    // The heading's σ: the attitude error's variance about the vertical of N.
+    auto heading_sigma = [&filter] {
+      const Eigen::Matrix3d C_NU = filter.state().q_NU.toRotationMatrix();
+      const Eigen::Matrix3d P = C_NU * filter.covariance().block<3, 3>(6, 6) * C_NU.transpose();
+      return std::sqrt(P(2, 2));
+    };
+    Eigen::Vector3d gyro_sum = Eigen::Vector3d::Zero();
+    double aligned_sigma = 0.0, least_sigma = 1.0;
+    for (const int end = static_cast<int>(145.0 / tau); k < end; ++k) {
+      const double t = (k + 1) * tau;
+      const ImuIncrement raw = imu.Corrupt(IdealIncrement(drive, gravity, k * tau, tau, 2));
+      filter.Propagate(raw);
+      gyro_sum += raw.dtheta_rad / tau;
+      if ((k + 1) % 20 != 0) continue;
+      if (t <= 20.0) {
+        filter.Still();
+        ZeroVelocity(filter, 0.001);
+        ZeroAngularRate(filter, gyro_sum / 20.0, fig.gyro_noise_density / std::sqrt(0.1));
+        aligned_sigma = heading_sigma();
+      } else {
+        filter.Moving();
+        BodyVelocity(filter, ImuMounting{}, Eigen::Vector3i(1, 1, 1),
+                     Eigen::Vector3d(0.5 * std::clamp((t - 20) / 5, 0.0, 1.0) + 0.01 * odometry_noise.Normal(), 0, 0),
+                     Eigen::Vector3d(0.01, 0.02, 0.02));
+        least_sigma = std::min(least_sigma, heading_sigma());
+      }
+      gyro_sum.setZero();
+    }
+    const double heading_error = (filter.state().q_NU.toRotationMatrix() * AttitudeError(Eigen::Matrix3d::Identity(), filter.state().q_NU)).z();
+    std::printf("seed %llu: heading σ %.3f° after the alignment, least %.3f° while driving; error %.3f°\n",
+                static_cast<unsigned long long>(seed), aligned_sigma / kDeg, least_sigma / kDeg, heading_error / kDeg);
+    EXPECT_GE(least_sigma, 0.99 * aligned_sigma) << seed;
+    EXPECT_LT(std::abs(heading_error), 3.0 * heading_sigma()) << seed;
   }
 }
 

@@ -95,13 +95,17 @@ struct MissionWaypointConfig {
 /// A vehicle's own navigation in the run (scene key `navigation`): its on-board
 /// stack aligns standing still at the start, then navigates on its IMU and its
 /// aids, from the messages alone. The run writes the estimate and scores it
-/// against truth; the vehicle is still guided by truth.
+/// against truth.
 /// What a vehicle's pilot follows: its on-board estimate (a mission's default,
 /// closed loop) or its truth (a sensor study, the estimate only scored).
 enum class Guidance { kEstimate, kTruth };
 
 struct NavigationSceneConfig {
   Guidance guidance = Guidance::kEstimate;
+  /// Whose poses the vehicle's own clouds and maps are placed on: its estimate,
+  /// or truth (for a vehicle nothing aids horizontally, whose map an unaided
+  /// drift of kilometres would smear into gigabytes of OctoMap).
+  bool map_on_estimate = true;
   double alignment_s = 10.0;       // standing still at the start: hold the first mission waypoint this long
   double position_sigma_m = 0.1;   // 1σ of the known start position, per axis
   double heading_sigma_deg = 1.0;  // 1σ of the known start heading

@@ -21,17 +21,19 @@ struct ImuNoiseFigures {
 };
 
 /// The error state of a loosely coupled INS/aiding filter (Groves 2013, §14.2
-/// in a local tangent plane): δx = x_true − x_estimate for
+/// in a local tangent plane), as aids and users see it: δx = x_true − x_estimate for
 ///   δp (0–2) and δv (3–5) in N, ψ (6–8) the attitude error in the IMU's own
 ///   axes, C_NU,true = C_NU,estimate·exp([ψ×]), δb_g (9–11) and δb_a (12–14) the
 ///   IMU biases in U, and δb_h (15) the barometric altitude's bias [m].
-/// The attitude error is taken in U, not N, so that it and the accelerometer
-/// bias meet through the measured specific force alone: at rest only the
-/// combination [f_U×]·ψ + δb_a is observable, whatever the attitude estimate.
-/// With ψ in N that combination turns with every correction of the estimate,
-/// and a filter sure of it by zero-velocity updates comes to believe it sees the
-/// tilt apart from the bias (the inconsistency of Huang, Mourikis & Roumeliotis
-/// 2010; right-invariant errors avoid it the same way, Barrau & Bonnabel 2017).
+/// Inside, the filter keeps the right-invariant error of the pose and velocity
+/// (Barrau & Bonnabel 2017): X_true = exp(ξ)·X̂, to first order
+///   ψ_N = C_NU·ψ, ξ_v = δv + [v̂×]·ψ_N, ξ_p = δp + [p̂×]·ψ_N (p̂ from O),
+/// and converts the aids' Jacobians and its covariance at the boundary. Its
+/// error dynamics do not depend on the vehicle's motion, and a turn of the
+/// whole solution about the plumb line through O, which no aid here can see,
+/// is the constant direction ψ_N ∥ g: no correction can turn it into one the
+/// filter believes it sees (the inconsistency of Huang, Mourikis & Roumeliotis
+/// 2010, which with errors in U made the heading falsely certain on straight drives).
 class NavigationFilter {
  public:
   static constexpr int kStates = 16;
@@ -47,22 +49,25 @@ class NavigationFilter {
                    const Eigen::Vector3d& initial_accel_bias = Eigen::Vector3d::Zero());
 
   /// One IMU interval, the raw increments in U: corrected by the estimated biases,
-  /// integrated by the INS; the covariance follows the error dynamics
-  ///  δṗ = δv, δv̇ = G·δp − 2[ω_IN×]·δv − C_NU·[f_U×]·ψ − C_NU·δb_a, ψ̇ = −[ω_IU×]·ψ − δb_g
-  /// (Groves eq. 14.63 to 14.71 with N fixed to the planet and the attitude error
-  /// in U; G = ∂g/∂p; f_U the bias-corrected reading, or while still the force
-  /// the stop began with — see Still), discretised to second
-  /// order in the interval.
+  /// integrated by the INS; the covariance follows the invariant error dynamics
+  ///  ψ̇_N = −[ω_IN×]·ψ_N − C·δb_g,
+  ///  ξ̇_v = ([g×] + 2[ω_IN×][v̂×] − 2[(ω_IN×v̂)×] − [v̂×][ω_IN×] − G·[p̂×])·ψ_N + G·ξ_p − 2[ω_IN×]·ξ_v − [v̂×]·C·δb_g − C·δb_a,
+  ///  ξ̇_p = ξ_v − [p̂×][ω_IN×]·ψ_N − [p̂×]·C·δb_g
+  /// (Groves eq. 14.63 to 14.71 with N fixed to the planet, rewritten for
+  /// ξ = J⁻¹·δx; G = ∂g/∂p; C = C_NU, or while still the attitude the stop
+  /// began with — see Still), discretised to second order in the interval.
   void Propagate(const ImuIncrement& raw);
 
   /// A measurement z = h(x) + noise given as its residual y = z − h(x̂), its
-  /// Jacobian H = ∂h/∂δx (m × 16) and its noise covariance R. Applies the
-  /// correction (Joseph form) and resets the error state. Returns the
+  /// Jacobian H = ∂h/∂δx (m × 16, in the error state above) and its noise
+  /// covariance R. Applies the correction (Joseph form) from the left, X̂ ← exp(ξ̂)·X̂. Returns the
   /// normalised innovation squared yᵀS⁻¹y, which a gate may compare with χ²(m).
   double Update(const Eigen::VectorXd& residual, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R);
 
   const InertialState& state() const { return ins_.state(); }
-  const Covariance& covariance() const { return P_; }
+  /// The covariance of the error state above (δp, δv, ψ_U, …), from the
+  /// invariant one the filter keeps.
+  Covariance covariance() const;
   const Eigen::Vector3d& gyro_bias() const { return b_g_; }
   const Eigen::Vector3d& accel_bias() const { return b_a_; }
   double baro_bias() const { return b_h_; }
@@ -71,11 +76,10 @@ class NavigationFilter {
   const Eigen::Vector3d& specific_force_U() const { return f_U_; }
   const core::LocalGravity& gravity() const { return ins_.gravity(); }
 
-  /// The vehicle stands still; `mean_f_U` is the raw mean specific force of the
-  /// window that showed it. From the first call of a still spell until Moving(),
-  /// the error dynamics keep that force less the bias estimate of that moment
-  /// (see Propagate); a new filter is moving.
-  void Still(const Eigen::Vector3d& mean_f_U);
+  /// The vehicle stands still. From the first call of a still spell until
+  /// Moving(), the error dynamics keep the attitude of that moment in the
+  /// biases' coupling (see Propagate); a new filter is moving.
+  void Still();
   void Moving() { still_ = false; }
 
  private:
@@ -87,7 +91,8 @@ class NavigationFilter {
   double b_h_ = 0.0;
   Eigen::Vector3d w_U_ = Eigen::Vector3d::Zero(), f_U_ = Eigen::Vector3d::Zero();
   bool still_ = false;
-  Eigen::Vector3d still_force_U_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d still_C_NU_ = Eigen::Matrix3d::Identity();  // the attitude a still spell began with
+  Covariance StandardFromInvariant() const;
 };
 
 /// [v×], the matrix of the cross product v × ·.

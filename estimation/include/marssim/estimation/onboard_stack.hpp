@@ -100,7 +100,7 @@ class OnboardStack : public comm::MessageSink {
   /// whether the vehicle stood still through it.
   struct StillCandidate {
     core::Time start, end;
-    Eigen::Vector3d mean_gyro_U, mean_force_U;
+    Eigen::Vector3d mean_gyro_U;
     double zaru_sigma;
   };
   std::optional<StillCandidate> still_candidate_;

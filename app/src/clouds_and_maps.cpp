@@ -1,11 +1,16 @@
 #include "clouds_and_maps.hpp"
 
+#include <algorithm>
+
 #include "marssim/core/parallel.hpp"
 
 namespace marssim::app {
 
-CloudsAndMaps::CloudsAndMaps(const World& w, const std::filesystem::path& out, const std::string& suffix)
-    : w_(w), out_(out), suffix_(suffix) {
+CloudsAndMaps::CloudsAndMaps(const World& w, const std::filesystem::path& out, const std::string& suffix,
+                             const CloudsAndMaps* mirror, std::vector<bool> builds)
+    : w_(w), out_(out), suffix_(suffix), mirror_(mirror), builds_(std::move(builds)) {
+  if (!mirror_) builds_.assign(w.vehicles.size(), true);
+  builds_.push_back(!mirror_ || std::find(builds_.begin(), builds_.end(), true) != builds_.end());
   for (std::size_t k = 0; k <= w.vehicles.size(); ++k) {
     maps_.emplace_back(w.config.mapping);
     if (out.empty()) continue;
@@ -18,7 +23,7 @@ std::vector<estimation::ScanUpdate> CloudsAndMaps::Add(const std::vector<Scan>& 
   std::vector<estimation::ScanUpdate> updates(scans.size());
   if (scans.empty()) return updates;
   core::ParallelFor(scans.size(), [&](std::size_t i) {
-    if (scans[i].update) return;
+    if (scans[i].update || !(builds_[scans[i].vehicle] || builds_.back())) return;
     std::vector<Eigen::Vector3d> p;
     p.reserve(scans[i].points_N->size());
     for (const auto& q : *scans[i].points_N) p.push_back(core::MapFrame::NavToWorld(q));
@@ -26,7 +31,8 @@ std::vector<estimation::ScanUpdate> CloudsAndMaps::Add(const std::vector<Scan>& 
   });
   core::ParallelFor(2, [&](std::size_t which) {
     for (std::size_t i = 0; i < scans.size(); ++i) {
-      maps_[which == 0 ? scans[i].vehicle : maps_.size() - 1].Apply(scans[i].update ? *scans[i].update : updates[i]);
+      const std::size_t m = which == 0 ? scans[i].vehicle : maps_.size() - 1;
+      if (builds_[m]) maps_[m].Apply(scans[i].update ? *scans[i].update : updates[i]);
     }
   });
   if (clouds_.empty()) return updates;
@@ -40,12 +46,12 @@ std::vector<estimation::ScanUpdate> CloudsAndMaps::Add(const std::vector<Scan>& 
 
 void CloudsAndMaps::WriteVehicle(std::size_t v) {
   clouds_[v]->Close();
-  maps_[v].WriteBinary((out_ / "maps" / (w_.vehicles[v].name + suffix_ + ".bt")).string());
+  map(v).WriteBinary((out_ / "maps" / (w_.vehicles[v].name + suffix_ + ".bt")).string());
 }
 
 void CloudsAndMaps::WriteMerged() {
   clouds_.back()->Close();
-  maps_.back().WriteBinary((out_ / "maps" / ("merged" + suffix_ + ".bt")).string());
+  merged_map().WriteBinary((out_ / "maps" / ("merged" + suffix_ + ".bt")).string());
 }
 
 }  // namespace marssim::app

@@ -19,8 +19,11 @@ class CloudsAndMaps {
  public:
   /// Streams to clouds/<vehicle><suffix>.ply and clouds/merged<suffix>.ply,
   /// and writes maps/<vehicle><suffix>.bt and maps/merged<suffix>.bt;
-  /// `out` empty: keeps the maps only (a viewer).
-  CloudsAndMaps(const World& world, const std::filesystem::path& out, const std::string& suffix);
+  /// `out` empty: keeps the maps only (a viewer). With a `mirror`, it builds
+  /// only the vehicle maps `builds[v]` says, and the merged one if any, and
+  /// takes the others from the mirror, whose scans are the same.
+  CloudsAndMaps(const World& world, const std::filesystem::path& out, const std::string& suffix,
+                const CloudsAndMaps* mirror = nullptr, std::vector<bool> builds = {});
 
   /// A scan placed in N: its laser's position and its points, and its map
   /// update when another set already computed it from the same placement.
@@ -36,8 +39,10 @@ class CloudsAndMaps {
   /// the clouds. Returns the updates it computed (empty for those given).
   std::vector<estimation::ScanUpdate> Add(const std::vector<Scan>& scans);
 
-  const estimation::OccupancyMapper& map(std::size_t v) const { return maps_.at(v); }
-  const estimation::OccupancyMapper& merged_map() const { return maps_.back(); }
+  const estimation::OccupancyMapper& map(std::size_t v) const {
+    return builds_.at(v) ? maps_.at(v) : mirror_->map(v);
+  }
+  const estimation::OccupancyMapper& merged_map() const { return builds_.back() ? maps_.back() : mirror_->merged_map(); }
   /// Closes vehicle v's cloud and writes its map.
   void WriteVehicle(std::size_t v);
   /// Closes the merged cloud and writes the merged map.
@@ -47,6 +52,8 @@ class CloudsAndMaps {
   const World& w_;
   std::filesystem::path out_;
   std::string suffix_;
+  const CloudsAndMaps* mirror_;
+  std::vector<bool> builds_;  // per vehicle, then the merged map: built here, or the mirror's
   std::vector<std::unique_ptr<PlyStream>> clouds_;  // per vehicle, then the merged one; with an output folder
   std::vector<estimation::OccupancyMapper> maps_;   // per vehicle, then the merged one
 };

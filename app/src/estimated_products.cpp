@@ -5,14 +5,15 @@
 
 namespace marssim::app {
 
-EstimatedProducts::EstimatedProducts(const World& w, const std::filesystem::path& out)
-    : clouds_and_maps_(w, out, ""), displacement_(w.vehicles.size()), navigates_(w.vehicles.size(), false) {}
+EstimatedProducts::EstimatedProducts(const World& w, const std::filesystem::path& out, const std::vector<bool>& navigates,
+                                     const CloudsAndMaps& reference)
+    : clouds_and_maps_(w, out, "", &reference, navigates), displacement_(w.vehicles.size()), navigates_(navigates) {}
 
-void EstimatedProducts::Expect(std::size_t index, const ScanJob& job, const SimulatedScan& scan, bool navigates) {
+void EstimatedProducts::Expect(std::size_t index, const ScanJob& job, const SimulatedScan& scan) {
+  const bool navigates = navigates_[job.vehicle];
   Entry e{job.vehicle, job.laser, scan.scan.stamp, navigates, !navigates, std::nullopt, {}, std::nullopt};
   if (navigates) {
     e.reference_points_N = scan.points_N;
-    navigates_[job.vehicle] = true;
   } else {
     e.placed = estimation::PlacedPoints{scan.points_N, scan.origin_N};
   }
@@ -64,8 +65,8 @@ void EstimatedProducts::MapPlaced(bool all) {
 }
 
 std::optional<PlacementFigures> EstimatedProducts::figures(std::size_t v) const {
-  if (!navigates_.at(v)) return std::nullopt;
   PlacementFigures f = displacement_[v].figures;
+  if (!navigates_.at(v) || f.scans_placed + f.scans_unplaced == 0) return std::nullopt;
   if (f.points > 0) f.displacement_rms_m = std::sqrt(displacement_[v].sum_squares / static_cast<double>(f.points));
   return f;
 }

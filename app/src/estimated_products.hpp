@@ -24,11 +24,14 @@ struct PlacementFigures {
 
 class EstimatedProducts {
  public:
-  EstimatedProducts(const World& world, const std::filesystem::path& out);
+  /// `navigates[v]`: vehicle v's stack places its scans. The maps of the others
+  /// are the reference's (`reference`), and so is the merged map if none does.
+  EstimatedProducts(const World& world, const std::filesystem::path& out, const std::vector<bool>& navigates,
+                    const CloudsAndMaps& reference);
 
   /// Scan `index` (its place in the run's scan plan) was simulated; its
-  /// vehicle's stack will place it if `navigates`, else its reference is its placement.
-  void Expect(std::size_t index, const ScanJob& job, const SimulatedScan& scan, bool navigates);
+  /// vehicle's stack will place it if it navigates, else its reference is its placement.
+  void Expect(std::size_t index, const ScanJob& job, const SimulatedScan& scan);
   /// The map update of scan `index` as the reference computed it: the same
   /// placement for a vehicle that does not navigate, so it is not cast again.
   void ShareUpdate(std::size_t index, estimation::ScanUpdate&& update);
@@ -41,7 +44,7 @@ class EstimatedProducts {
 
   const CloudsAndMaps& clouds_and_maps() const { return clouds_and_maps_; }
   CloudsAndMaps& clouds_and_maps() { return clouds_and_maps_; }
-  /// Vehicle v's figures; only for a vehicle that navigates.
+  /// Vehicle v's figures; only for a vehicle that navigates and scans.
   std::optional<PlacementFigures> figures(std::size_t v) const;
 
  private:

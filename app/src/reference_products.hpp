@@ -42,6 +42,7 @@ class ReferenceProducts {
   const VehicleProducts& vehicle(std::size_t v) const { return vehicles_.at(v); }
   const estimation::OccupancyMapper& map(std::size_t v) const { return clouds_and_maps_.map(v); }
   const estimation::OccupancyMapper& merged_map() const { return clouds_and_maps_.merged_map(); }
+  const CloudsAndMaps& clouds_and_maps() const { return clouds_and_maps_; }
   const std::vector<std::vector<LatestScan>>& latest() const { return latest_; }
 
   /// Closes vehicle v's cloud and writes its map.

@@ -14,7 +14,7 @@ ScanPipeline::ScanPipeline(const World& w, const std::filesystem::path& out, std
       navigates_(std::move(navigates)),
       jobs_(PlanScans(w)),
       reference_(std::make_unique<ReferenceProducts>(w, out)),
-      own_(w, out) {}
+      own_(w, out, navigates_, reference_->clouds_and_maps()) {}
 
 void ScanPipeline::SimulateUntil(core::Time t, const VehicleMotion& motion, const std::vector<sensors::ReadoutClock>& clocks,
                                  const Deliver& deliver, PhaseTimer& timer) {
@@ -34,7 +34,7 @@ void ScanPipeline::SimulateUntil(core::Time t, const VehicleMotion& motion, cons
   for (std::size_t i = begin; i < end; ++i) {
     const ScanJob& job = jobs_[i];
     const SimulatedScan& r = unmapped_scans_[first + i - begin];
-    own_.Expect(i, job, r, navigates_[job.vehicle]);
+    own_.Expect(i, job, r);
     deliver(job.vehicle, {comm::LaserSource(job.laser), job.t_first, r.scan});
     if (r.sync) deliver(job.vehicle, {comm::LaserSource(job.laser), job.t_first, *r.sync});
     unmapped_jobs_.push_back(job);

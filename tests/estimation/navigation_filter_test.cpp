@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <functional>
+#include <utility>
 
 #include "marssim/core/rotation.hpp"
 #include "marssim/estimation/alignment.hpp"
@@ -27,6 +28,19 @@ using testing::kDeg;
 Eigen::Vector3d AttitudeError(const Eigen::Matrix3d& R_true, const Eigen::Quaterniond& q_est) {
   const Eigen::AngleAxisd a(q_est.toRotationMatrix().transpose() * R_true);
   return a.angle() * a.axis();
+}
+
+/// The mean rate and specific force of the IMU over the first second of `m`,
+/// in which the vehicle stands still (the levelling window), at 200 Hz.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> LevellingSecond(NoisyImu& imu, const Motion& m, const core::LocalGravity& g,
+                                                            double tau) {
+  Eigen::Vector3d w_mean = Eigen::Vector3d::Zero(), f_mean = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 200; ++k) {
+    const ImuIncrement raw = imu.Corrupt(IdealIncrement(m, g, k * tau, tau, 1));
+    w_mean += raw.dtheta_rad / tau / 200.0;
+    f_mean += raw.dv_mps / tau / 200.0;
+  }
+  return {w_mean, f_mean};
 }
 
 }  // namespace
@@ -118,13 +132,8 @@ TEST(NavigationFilter, NonHolonomicConstraintsAndOdometryHoldTheDriveToAPercent)
   for (std::uint64_t seed : {21u, 22u, 23u}) {
     NoisyImu imu(fig, seed);
     core::RandomStream odometry_noise(seed + 100);
-    Eigen::Vector3d w_mean = Eigen::Vector3d::Zero(), f_mean = Eigen::Vector3d::Zero();
-    int k = 0;
-    for (; k < 200; ++k) {
-      const ImuIncrement raw = imu.Corrupt(IdealIncrement(drive, gravity, k * tau, tau, 1));
-      w_mean += raw.dtheta_rad / tau / 200.0;
-      f_mean += raw.dv_mps / tau / 200.0;
-    }
+    int k = 200;
+    const auto [w_mean, f_mean] = LevellingSecond(imu, drive, gravity, tau);
     // The landing site's pose as the scene states it: drawn from its own σ.
     InitialUncertainty u;
     u.heading_rad = 0.5 * kDeg;
@@ -188,13 +197,8 @@ TEST(NavigationFilter, AStraightDriveLeavesTheHeadingAsUncertainAsTheAlignmentDi
   for (const std::uint64_t seed : {7u, 8u, 9u}) {
     NoisyImu imu(fig, seed);
     core::RandomStream odometry_noise(seed + 100);
-    Eigen::Vector3d w_mean = Eigen::Vector3d::Zero(), f_mean = Eigen::Vector3d::Zero();
-    int k = 0;
-    for (; k < 200; ++k) {
-      const ImuIncrement raw = imu.Corrupt(IdealIncrement(drive, gravity, k * tau, tau, 1));
-      w_mean += raw.dtheta_rad / tau / 200.0;
-      f_mean += raw.dv_mps / tau / 200.0;
-    }
+    int k = 200;
+    const auto [w_mean, f_mean] = LevellingSecond(imu, drive, gravity, tau);
     InitialUncertainty u;
     u.heading_rad = 1.0 * kDeg;
     const AlignmentPrior prior = CoarseAlignment(w_mean, f_mean, 1.0, 0.0, drive.p_OU_N(k * tau), u, fig, gravity);

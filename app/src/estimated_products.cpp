@@ -1,5 +1,6 @@
 #include "estimated_products.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 

@@ -95,6 +95,8 @@ struct Simulation::State {
   }
   /// Lets each vehicle's messages go on up to where all its sensors have emitted.
   void ReleaseMessages();
+  /// Hands the scans each stack has placed since the last call to the products.
+  void CollectPlacedScans();
   /// Forgets the truth before what its readers still need: the scans not yet
   /// simulated, the inertial sensors and the caller, who may read it from `caller_from` on.
   void DropTruthNoOneNeeds(Time caller_from);
@@ -179,9 +181,8 @@ std::vector<std::optional<vehicles::FollowedState>> Simulation::State::Guidance(
 }
 
 void Simulation::State::DropTruthNoOneNeeds(Time caller_from) {
-  const Time scans_from = std::min(scans->next_scan_start(), caller_from);
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
-    Time from = std::min(caller_from, scans_from);
+    Time from = std::min(caller_from, scans->next_scan_start());
     if (outboxes[v]) from = std::min(from, inertial[v].truth_needed_from());
     motion.DropTruthBefore(v, from);
   }
@@ -195,6 +196,13 @@ void Simulation::State::ReleaseMessages() {
     Time until = std::min(scans_until, inertial[v].emitted_until());
     if (encoders[v]) until = std::min(until, encoders[v]->emitted_until());
     outboxes[v]->Release(until == kNever ? kNever : clocks[v].Stamp(until));
+  }
+}
+
+void Simulation::State::CollectPlacedScans() {
+  for (std::size_t v = 0; v < navigation.size(); ++v) {
+    if (!navigation[v]) continue;
+    for (auto& p : navigation[v]->TakePlacedScans()) scans->Resolve(v, std::move(p));
   }
 }
 
@@ -216,11 +224,7 @@ void Simulation::State::SenseUntil(Time t) {
   timer.Lap("inertial sensors");
   scans->SimulateUntil(t, motion, clocks, [this](std::size_t v, const comm::Delivery& d) { Deliver(v, d); }, timer);
   ReleaseMessages();
-  for (std::size_t v = 0; v < navigation.size(); ++v) {
-    for (auto& p : navigation[v] ? navigation[v]->TakePlacedScans() : std::vector<estimation::PlacedScan>{}) {
-      scans->Resolve(v, std::move(p));
-    }
-  }
+  CollectPlacedScans();
   timer.Lap("navigation");  // the stacks consume what was released, and place their scans
   scans->MapIfBatchIsFull(timer);
   const double whole_s = std::floor(core::ToSeconds(sensed));
@@ -261,13 +265,13 @@ void Simulation::State::Write() {
   }
   outboxes.clear();  // closes the sensor streams
   for (TruthStreams& t : truths) t.Close();
-  for (std::size_t v = 0; v < navigation.size(); ++v) {
-    if (!navigation[v]) continue;
-    navigation[v]->FinishScans();
-    for (auto& p : navigation[v]->TakePlacedScans()) scans->Resolve(v, std::move(p));
-    navigation[v]->Close();
-    navigation[v]->evaluator().Finish();
+  for (auto& n : navigation) {
+    if (!n) continue;
+    n->FinishScans();
+    n->Close();
+    n->evaluator().Finish();
   }
+  CollectPlacedScans();
   scans->Map(timer, true);
   std::vector<Saturation> saturation;
   for (const InertialSensors& s : inertial) {

@@ -43,6 +43,41 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> LevellingSecond(NoisyImu& imu, const
   return {w_mean, f_mean};
 }
 
+/// What a drive gives the filter: the motion, the planet, the IMU and its interval.
+struct DriveSetting {
+  const Motion& drive;
+  const core::LocalGravity& gravity;
+  const ImuNoiseFigures& fig;
+  double tau;
+};
+
+/// Runs the filter on the drive's IMU from interval k to `end` with aids every
+/// 0.1 s: standing still (ZUPT and ZARU) up to 20 s, then the non-holonomic
+/// constraints and an odometry speed(t) with 1 cm/s noise; `epoch(t)` after each.
+void DriveWithAids(NavigationFilter& filter, NoisyImu& imu, const DriveSetting& d, int k, int end,
+                   const std::function<double(double)>& speed, core::RandomStream& odometry_noise,
+                   const std::function<void(double)>& epoch) {
+  Eigen::Vector3d gyro_sum = Eigen::Vector3d::Zero();
+  for (; k < end; ++k) {
+    const double t = (k + 1) * d.tau;
+    const ImuIncrement raw = imu.Corrupt(IdealIncrement(d.drive, d.gravity, k * d.tau, d.tau, 2));
+    filter.Propagate(raw);
+    gyro_sum += raw.dtheta_rad / d.tau;
+    if ((k + 1) % 20 != 0) continue;
+    if (t <= 20.0) {
+      filter.Still();
+      ZeroVelocity(filter, 0.001);
+      ZeroAngularRate(filter, gyro_sum / 20.0, d.fig.gyro_noise_density / std::sqrt(0.1));
+    } else {
+      filter.Moving();
+      BodyVelocity(filter, ImuMounting{}, Eigen::Vector3i(1, 1, 1),
+                   Eigen::Vector3d(speed(t) + 0.01 * odometry_noise.Normal(), 0, 0), Eigen::Vector3d(0.01, 0.02, 0.02));
+    }
+    gyro_sum.setZero();
+    epoch(t);
+  }
+}
+
 }  // namespace
 
 // Two minutes standing still: zero-velocity and zero-rate updates find the gyro
@@ -142,30 +177,14 @@ TEST(NavigationFilter, NonHolonomicConstraintsAndOdometryHoldTheDriveToAPercent)
     for (int i = 0; i < 3; ++i) p0[i] += u.position_m[i] * odometry_noise.Normal();
     const AlignmentPrior prior = CoarseAlignment(w_mean, f_mean, 1.0, heading, p0, u, fig, gravity);
     NavigationFilter filter(gravity, fig, prior.state, prior.covariance, 0.0, prior.gyro_bias, prior.accel_bias);
-    Eigen::Vector3d gyro_sum = Eigen::Vector3d::Zero();
     double nees_sum = 0.0;
     int epochs = 0;
     const int end = static_cast<int>(345.0 / tau);
-    for (; k < end; ++k) {
-      const double t = (k + 1) * tau;
-      const ImuIncrement raw = imu.Corrupt(IdealIncrement(drive, gravity, k * tau, tau, 2));
-      filter.Propagate(raw);
-      gyro_sum += raw.dtheta_rad / tau;
-      if ((k + 1) % 20 != 0) continue;
-      if (t <= 20.0) {
-        filter.Still();
-        ZeroVelocity(filter, 0.001);
-        ZeroAngularRate(filter, gyro_sum / 20.0, fig.gyro_noise_density / std::sqrt(0.1));
-      } else {
-        filter.Moving();
-        BodyVelocity(filter, ImuMounting{}, Eigen::Vector3i(1, 1, 1),
-                     Eigen::Vector3d(speed(t) + 0.01 * odometry_noise.Normal(), 0, 0), Eigen::Vector3d(0.01, 0.02, 0.02));
-      }
-      gyro_sum.setZero();
+    DriveWithAids(filter, imu, {drive, gravity, fig, tau}, k, end, speed, odometry_noise, [&](double t) {
       const Eigen::Vector3d e = drive.p_OU_N(t) - filter.state().p_OU_N;
       nees_sum += e.dot(filter.covariance().block<3, 3>(0, 0).ldlt().solve(e));
       ++epochs;
-    }
+    });
     const double t_end = end * tau;
     const double distance = 2.5 * 0.5 + 0.5 * (t_end - 25);
     const Eigen::Vector2d e = (drive.p_OU_N(t_end) - filter.state().p_OU_N).head<2>();
@@ -209,28 +228,13 @@ TEST(NavigationFilter, AStraightDriveLeavesTheHeadingAsUncertainAsTheAlignmentDi
       const Eigen::Matrix3d P = C_NU * filter.covariance().block<3, 3>(6, 6) * C_NU.transpose();
       return std::sqrt(P(2, 2));
     };
-    Eigen::Vector3d gyro_sum = Eigen::Vector3d::Zero();
     double aligned_sigma = 0.0, least_sigma = 1.0;
-    for (const int end = static_cast<int>(145.0 / tau); k < end; ++k) {
-      const double t = (k + 1) * tau;
-      const ImuIncrement raw = imu.Corrupt(IdealIncrement(drive, gravity, k * tau, tau, 2));
-      filter.Propagate(raw);
-      gyro_sum += raw.dtheta_rad / tau;
-      if ((k + 1) % 20 != 0) continue;
-      if (t <= 20.0) {
-        filter.Still();
-        ZeroVelocity(filter, 0.001);
-        ZeroAngularRate(filter, gyro_sum / 20.0, fig.gyro_noise_density / std::sqrt(0.1));
-        aligned_sigma = heading_sigma();
-      } else {
-        filter.Moving();
-        BodyVelocity(filter, ImuMounting{}, Eigen::Vector3i(1, 1, 1),
-                     Eigen::Vector3d(0.5 * std::clamp((t - 20) / 5, 0.0, 1.0) + 0.01 * odometry_noise.Normal(), 0, 0),
-                     Eigen::Vector3d(0.01, 0.02, 0.02));
-        least_sigma = std::min(least_sigma, heading_sigma());
-      }
-      gyro_sum.setZero();
-    }
+    const auto speed = [](double t) { return 0.5 * std::clamp((t - 20) / 5, 0.0, 1.0); };
+    DriveWithAids(filter, imu, {drive, gravity, fig, tau}, k, static_cast<int>(145.0 / tau), speed, odometry_noise,
+                  [&](double t) {
+                    if (t <= 20.0) aligned_sigma = heading_sigma();
+                    else least_sigma = std::min(least_sigma, heading_sigma());
+                  });
     const double heading_error = (filter.state().q_NU.toRotationMatrix() * AttitudeError(Eigen::Matrix3d::Identity(), filter.state().q_NU)).z();
     std::printf("seed %llu: heading σ %.3f° after the alignment, least %.3f° while driving; error %.3f°\n",
                 static_cast<unsigned long long>(seed), aligned_sigma / kDeg, least_sigma / kDeg, heading_error / kDeg);

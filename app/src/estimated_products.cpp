@@ -12,7 +12,7 @@ EstimatedProducts::EstimatedProducts(const World& w, const std::filesystem::path
 
 void EstimatedProducts::Expect(std::size_t index, const ScanJob& job, const SimulatedScan& scan) {
   const bool navigates = navigates_[job.vehicle];
-  Entry e{job.vehicle, job.laser, scan.scan.stamp, navigates, !navigates, std::nullopt, {}, std::nullopt};
+  Entry e{job.vehicle, job.laser, scan.scan.stamp, !navigates, std::nullopt, {}, std::nullopt};
   if (navigates) {
     e.reference_points_N = scan.points_N;
   } else {
@@ -22,8 +22,7 @@ void EstimatedProducts::Expect(std::size_t index, const ScanJob& job, const Simu
 }
 
 void EstimatedProducts::ShareUpdate(std::size_t index, estimation::ScanUpdate&& update) {
-  Entry& e = waiting_.at(index);
-  if (!e.navigates) e.update = std::move(update);
+  waiting_.at(index).update = std::move(update);
 }
 
 void EstimatedProducts::Resolve(std::size_t vehicle, estimation::PlacedScan&& placed) {

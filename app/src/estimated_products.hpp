@@ -32,8 +32,8 @@ class EstimatedProducts {
   /// Scan `index` (its place in the run's scan plan) was simulated; its
   /// vehicle's stack will place it if it navigates, else its reference is its placement.
   void Expect(std::size_t index, const ScanJob& job, const SimulatedScan& scan);
-  /// The map update of scan `index` as the reference computed it: the same
-  /// placement for a vehicle that does not navigate, so it is not cast again.
+  /// The map update of scan `index` as the reference computed it, for a
+  /// vehicle that does not navigate (the same placement), so it is not cast again.
   void ShareUpdate(std::size_t index, estimation::ScanUpdate&& update);
   /// Vehicle v's stack placed (or could not place) one of its scans.
   void Resolve(std::size_t vehicle, estimation::PlacedScan&& placed);
@@ -51,7 +51,7 @@ class EstimatedProducts {
   struct Entry {
     std::size_t vehicle, laser;
     core::Time stamp;  // on the vehicle's clock
-    bool navigates, resolved;
+    bool resolved;  // placed or not by its vehicle (at once for one that does not navigate)
     std::optional<estimation::PlacedPoints> placed;
     std::vector<Eigen::Vector3d> reference_points_N;  // of a vehicle that navigates, until placed
     std::optional<estimation::ScanUpdate> update;     // of one that does not, from the reference

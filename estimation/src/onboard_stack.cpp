@@ -225,6 +225,7 @@ void OnboardStack::OnWheels(const comm::WheelEncoderSample& m) {
 }
 
 void OnboardStack::Emit(core::Time stamp) {
+  if (!on_solution_ && !placer_) return;
   const NavigationFilter& f = fusion_->filter();
   NavigationSolution s;
   s.stamp = stamp;

@@ -50,6 +50,7 @@ marssim_test(comm_wire_test SOURCES comm/wire_test.cpp LIBS marssim::comm)
 marssim_test(comm_laser_mount_geometry_test SOURCES comm/laser_mount_geometry_test.cpp LIBS marssim::comm)
 marssim_test(comm_record_test SOURCES comm/record_test.cpp LIBS marssim::comm)
 marssim_test(comm_wire_link_test SOURCES comm/wire_link_test.cpp LIBS marssim::comm)
+marssim_test(comm_frame_stream_test SOURCES comm/frame_stream_test.cpp LIBS marssim::comm)
 marssim_test(comm_stream_server_test SOURCES comm/stream_server_test.cpp LIBS marssim::comm)
 marssim_test(comm_scip_test SOURCES comm/scip_test.cpp LIBS marssim::comm)
 
@@ -65,6 +66,7 @@ endfunction()
 marssim_python_test(serve_test)
 marssim_python_test(scip_test)
 marssim_python_test(replay_test)
+marssim_python_test(bridge_test)
 marssim_python_test(serve_load_test RUN_SERIAL TRUE)  # it times the run: alone
 
 # Fuzz targets (fuzz/*_fuzz.cpp, each an LLVMFuzzerTestOneInput): every test run
@@ -119,7 +121,7 @@ foreach(t scene_config runner evaluation outputs cli bad_input_catalogue render_
   marssim_test(app_${t}_test SOURCES app/${t}_test.cpp LIBS marssim::app)
 endforeach()
 # Units private to the runner (app/src), tested through their own headers.
-foreach(t inertial_sensors inertial_navigation truth_streams true_times navigation_evaluation onboard_navigation sweep_plan process_pool aggregate slurm_sweep svg_plot report)
+foreach(t inertial_sensors inertial_navigation truth_streams true_times navigation_evaluation onboard_navigation link_merge sweep_plan process_pool aggregate slurm_sweep svg_plot report)
   marssim_test(app_${t}_test SOURCES app/${t}_test.cpp LIBS marssim::app)
   target_include_directories(app_${t}_test PRIVATE ${PROJECT_SOURCE_DIR}/app/src)
 endforeach()

@@ -1,4 +1,4 @@
-// The command line of `marssim serve` and `marssim replay` (docs/protocol.md).
+// The command line of `marssim serve`, `marssim replay` and `marssim bridge` (docs/protocol.md).
 #include "cli_options.hpp"
 
 namespace marssim::app::cli {
@@ -48,6 +48,25 @@ void AddReplay(CLI::App& app, ReplayOptions& o) {
       ->check(CLI::Range(0, 100000));
   c->add_option("--ports-json", o.ports_json, "Write the port map to this file");
   c->callback([&o] { ReplayCommand(o); });
+}
+
+void AddBridge(CLI::App& app, BridgeOptions& o) {
+  auto* c = app.add_subcommand("bridge", "Run a vehicle's on-board stack live on a rover's streams over TCP (docs/protocol.md)");
+  c->add_option("scene", o.scene, "Scene file describing the rover: its sensors, mounts and start (docs/scene-format.md)")->required();
+  AddOverrides(c, o.overrides);
+  c->add_option("--vehicle", o.vehicle, "The scene's vehicle the streams come from")->required();
+  c->add_option("--out", o.out, "Output folder (created): record, estimate, cloud, map and bridge.json")->required();
+  c->add_flag("--force", o.force, "Replace an earlier run's outputs in a non-empty --out (removes only what marssim writes)");
+  auto* ports = c->add_option("--ports-json", o.ports_json, "Take the vehicle's streams from marssim serve's or replay's port map");
+  c->add_option("--stream", o.streams, "HOST:PORT of one of the rover's links (repeatable)")->excludes(ports);
+  c->add_option("--times", o.times, "A run's records/<vehicle>.times: the estimate on the truth's time axis (evaluation)");
+  c->add_option("--connect-timeout-s", o.connect_timeout_s, "How long a link may refuse to connect [s]")
+      ->check(Bounded(0, 86400))
+      ->capture_default_str();
+  c->add_option("--stall-s", o.stall_s, "A link silent this long is no longer waited for [s]")
+      ->check(Bounded(0.01, 86400))
+      ->capture_default_str();
+  c->callback([&o] { BridgeCommand(o); });
 }
 
 }  // namespace marssim::app::cli

@@ -60,8 +60,9 @@ inline CLI::Option* AddOverrides(CLI::App* app, std::vector<marssim::core::YamlO
       ->allow_extra_args(false);
 }
 
-/// `marssim serve` and `marssim replay` (cli_network.cpp).
+/// `marssim serve`, `marssim replay` and `marssim bridge` (cli_network.cpp).
 void AddServe(CLI::App& app, ServeOptions& options);
 void AddReplay(CLI::App& app, ReplayOptions& options);
+void AddBridge(CLI::App& app, BridgeOptions& options);
 
 }  // namespace marssim::app::cli

@@ -43,6 +43,7 @@ struct Cli {
   NavigateOptions navigate;
   ServeOptions serve;
   ReplayOptions replay;
+  BridgeOptions bridge;
   ImuStaticOptions imu;
   std::string imu_errors = "on";
   std::string allan_file;
@@ -249,6 +250,7 @@ int main(int argc, char** argv) {
   AddNavigate(app, cli);
   AddServe(app, cli.serve);
   AddReplay(app, cli.replay);
+  AddBridge(app, cli.bridge);
   AddSweep(app, cli);
   AddExport(app, cli);
   AddReport(app, cli);

@@ -78,7 +78,7 @@ estimation::StackConfig StackConfigFor(const World& w, std::size_t v) {
   return s;
 }
 
-OnboardNavigation::OnboardNavigation(const World& w, std::size_t v, const std::string& out) : w_(w) {
+OnboardNavigation::OnboardNavigation(const World& w, std::size_t v, const std::string& out, Placement placement) : w_(w) {
   const std::string& name = w.vehicles[v].name;
   if (!out.empty()) {
     tum_.emplace(out + "/trajectories/" + name + "_estimate.tum", w.frame);
@@ -95,7 +95,7 @@ OnboardNavigation::OnboardNavigation(const World& w, std::size_t v, const std::s
   start_X_NB_.translation() = config.start_p_OB_N;
   C_BU_ = config.mounting.X_BU.linear();
   estimation::ScanPlacer::Sink on_scan;  // none when the vehicle's maps are placed on truth
-  if (w.config.vehicles[v].navigation->map_on_estimate) {
+  if (placement == Placement::kAlways || w.config.vehicles[v].navigation->map_on_estimate) {
     on_scan = [this](estimation::PlacedScan&& p) { placed_.push_back(std::move(p)); };
   }
   stack_ = std::make_unique<estimation::OnboardStack>(
@@ -128,14 +128,17 @@ vehicles::FollowedState OnboardNavigation::Followed(core::Time now) const {
 void OnboardNavigation::OnSolution(const estimation::NavigationSolution& s) {
   latest_ = s;
   // The filter's attitude error is about the IMU's axes; the evaluator's about B's.
-  ScoredEstimate scored{t_true_, s.X_NB, s.v_NB_N, s.covariance};
-  scored.P.bottomRightCorner<3, 3>() = C_BU_ * s.covariance.bottomRightCorner<3, 3>() * C_BU_.transpose();
-  evaluator_.AddEstimate(scored);
+  if (t_true_) {
+    ScoredEstimate scored{*t_true_, s.X_NB, s.v_NB_N, s.covariance};
+    scored.P.bottomRightCorner<3, 3>() = C_BU_ * s.covariance.bottomRightCorner<3, 3>() * C_BU_.transpose();
+    evaluator_.AddEstimate(scored);
+  }
   if (!csv_) return;
-  tum_->Write({t_true_, s.X_NB});
+  tum_->Write({t_true_.value_or(s.stamp), s.X_NB});
+  if (t_true_) std::fprintf(csv_.get(), "%.9f", core::ToSeconds(*t_true_));
   const Eigen::Vector3d p_M = w_.frame.ToMap(s.X_NB.translation());
   const Eigen::Vector3d ypr = core::YawPitchRollFromRotation(s.X_NB.linear());
-  std::fprintf(csv_.get(), "%.9f,%.9f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", core::ToSeconds(t_true_),
+  std::fprintf(csv_.get(), ",%.9f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f",
                core::ToSeconds(s.stamp), p_M.x(), p_M.y(), p_M.z(), s.v_NB_N.x(), s.v_NB_N.y(), s.v_NB_N.z(),
                core::RadToDeg(ypr[2]), core::RadToDeg(ypr[1]), core::RadToDeg(ypr[0]));
   for (int i = 0; i < 9; ++i) {

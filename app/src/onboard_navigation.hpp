@@ -28,10 +28,14 @@ estimation::StackConfig StackConfigFor(const World& w, std::size_t v);
 
 /// Vehicle v's stack and what its solutions become: trajectories/<v>_estimate.tum
 /// and estimates/<v>.csv on the true time axis, and the navigation figures.
+/// Without true times (a bridge to a real rover) the files are on the stamps'
+/// axis, the CSV's t_true_s is empty, and nothing is scored.
 class OnboardNavigation {
  public:
+  /// Which scans the stack places on its solutions for the maps.
+  enum class Placement { kAsTheSceneSays, kAlways };
   /// `out` empty: nothing is written (a viewer); the figures are kept.
-  OnboardNavigation(const World& w, std::size_t v, const std::string& out);
+  OnboardNavigation(const World& w, std::size_t v, const std::string& out, Placement placement = Placement::kAsTheSceneSays);
   ~OnboardNavigation();
   /// The sink the wire hands the vehicle's messages to.
   comm::MessageSink& stack();
@@ -55,7 +59,7 @@ class OnboardNavigation {
   void OnSolution(const estimation::NavigationSolution& s);
 
   const World& w_;
-  core::Time t_true_ = 0;
+  std::optional<core::Time> t_true_;
   Eigen::Isometry3d start_X_NB_;
   Eigen::Matrix3d C_BU_;  // the IMU's mount
   std::optional<estimation::NavigationSolution> latest_;

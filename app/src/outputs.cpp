@@ -25,7 +25,8 @@ void CloseOutputFile(OutputFile& file, const std::string& path) {
 }
 
 const char* const kRunOutputs[] = {"summary.json", "summary.json.partial", "clouds", "maps", "trajectories", "truth",
-                                    "states", "sensors", "frames", "records", "estimates", nullptr};
+                                    "states", "sensors", "frames", "records", "estimates", "ports.json", "serve.json",
+                                    "bridge.json", nullptr};
 
 void PrepareRunFolder(const std::string& out, bool force) {
   namespace fs = std::filesystem;

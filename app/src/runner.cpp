@@ -9,9 +9,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 
 #include "marssim/app/evaluation.hpp"
@@ -253,6 +255,22 @@ void Simulation::Listen(std::size_t vehicle, comm::MessageSink& listener) {
 
 void Simulation::Command(std::size_t vehicle, std::optional<vehicles::ExternalCommand> command) {
   s_->motion.Command(vehicle, std::move(command));
+}
+
+void Simulation::Redirect(std::size_t vehicle, double east_m, double north_m, double speed_mps, double agl_m) {
+  const World& w = s_->w;
+  if (!w.grid->ElevationAt(east_m, north_m)) {
+    std::ostringstream m;
+    m << std::fixed << std::setprecision(2) << "vehicle '" << w.vehicles.at(vehicle).name << "': a waypoint at map ("
+      << east_m << ", " << north_m << ") is off the DEM or over a no-data hole";
+    throw core::InputError(m.str());
+  }
+  // A vehicle whose INS still aligns stands still until it is done (its scene's
+  // first hold is that wait; the alignment's time counts from the start).
+  const auto& navigation = w.config.vehicles.at(vehicle).navigation;
+  const double wait_s = navigation ? navigation->alignment_s - core::ToSeconds(time()) : 0.0;
+  const Eigen::Vector3d& o = w.frame.origin_M();
+  s_->motion.Redirect(vehicle, {Eigen::Vector2d(east_m - o.x(), north_m - o.y()), speed_mps, agl_m, 0.0}, wait_s);
 }
 
 void Simulation::WriteOutputs() {

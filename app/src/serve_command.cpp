@@ -133,6 +133,7 @@ class Server {
     std::vector<double> values;
     for (double x; in >> x;) values.push_back(x);
     const bool whole = in.eof();  // nothing but numbers after the verb
+    const bool ugv = sim_.world().vehicles.at(vehicle).kind == "ugv";
     using Kind = vehicles::ExternalCommand::Kind;
     try {
       if (verb == "pilot" && values.empty() && whole) {
@@ -143,8 +144,12 @@ class Server {
         sim_.Command(vehicle, c);
       } else if (verb == "velocity" && values.size() == 2 && whole) {
         sim_.Command(vehicle, vehicles::ExternalCommand{Kind::kBodyVelocity, {}, values[0], values[1]});
+      } else if (verb == "waypoint" && values.size() >= 2 && values.size() <= (ugv ? 3u : 4u) && whole) {
+        if (!ugv && values.size() < 4) return "error '" + line + "': a quadrotor's waypoint needs its height: waypoint E N SPEED AGL";
+        sim_.Redirect(vehicle, values[0], values[1], values.size() > 2 ? values[2] : 0.5, values.size() > 3 ? values[3] : 0.0);
       } else {
-        return "error '" + line + "': expected wheels FL FR RL RR or rotors R0 R1 R2 R3 [rad/s], velocity V W [m/s, rad/s], or pilot";
+        return "error '" + line + "': expected wheels FL FR RL RR or rotors R0 R1 R2 R3 [rad/s], velocity V W [m/s, rad/s], "
+               "waypoint E N [SPEED [AGL]] [map m, m/s, m], or pilot";
       }
     } catch (const core::InputError& e) {
       return std::string("error ") + e.what();

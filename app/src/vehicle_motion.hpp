@@ -50,16 +50,24 @@ class VehicleMotion {
   /// again) from the next physics step; an InputError naming a vehicle that
   /// follows a script, or a command that does not fit it (Fleet::Command).
   void Command(std::size_t v, std::optional<vehicles::ExternalCommand> command) {
-    if (!has_mission(v)) {
-      throw core::InputError("vehicle '" + w_.vehicles[v].name + "' follows a scripted route: it takes no commands");
-    }
-    fleet_->Command(fleet_index_[v], std::move(command));
+    fleet_->Command(CommandedMember(v), std::move(command));
+  }
+  /// Vehicle v's pilot goes to `to` after `wait_s` (Fleet::Redirect).
+  void Redirect(std::size_t v, const vehicles::MissionWaypoint& to, double wait_s) {
+    fleet_->Redirect(CommandedMember(v), to, wait_s);
   }
   /// Faults so far: the scripted routes' first, then the fleet's by vehicle.
   std::vector<Fault> faults() const;
 
  private:
   static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  /// Vehicle v's fleet member; an InputError for one that follows a script.
+  std::size_t CommandedMember(std::size_t v) const {
+    if (!has_mission(v)) {
+      throw core::InputError("vehicle '" + w_.vehicles[v].name + "' follows a scripted route: it takes no commands");
+    }
+    return fleet_index_[v];
+  }
 
   const World& w_;
   core::Time end_;

@@ -28,12 +28,10 @@ void WireLink::Consume(const Delivery& d) {
 void StampOrder::Consume(const Delivery& d) { held_.push_back({d.source, d.t_true, d.message}); }
 
 void StampOrder::Release(core::Time watermark) {
-  // Equal stamps (a coarse readout clock) go by true time where there is one,
-  // then source and message type, so the order never depends on arrival;
-  // stable for what is left equal.
-  auto key = [](const Held& h) {
-    return std::make_tuple(StampOf(h.message), h.t_true.value_or(-1), h.source, h.message.index());
-  };
+  // Equal stamps (a coarse readout clock) go by source, then message type,
+  // then arrival: never by true time, so that a receiver of the per-sensor
+  // streams (marssim bridge) rebuilds this order from the frames alone.
+  auto key = [](const Held& h) { return std::make_tuple(StampOf(h.message), h.source, h.message.index()); };
   std::stable_sort(held_.begin(), held_.end(), [&](const Held& a, const Held& b) { return key(a) < key(b); });
   std::size_t n = 0;
   while (n < held_.size() && StampOf(held_[n].message) < watermark) {

@@ -223,6 +223,29 @@ def test_commands():
     check(sum(d * d for d in moved) ** 0.5 > 0.1, f"the commanded UGV ended elsewhere than the uncommanded one ({moved})")
 
 
+def test_waypoints():
+    goal = (604020.0, 5792015.0)  # 1.5 m ahead of the parked UGV
+    script = [("control", "step 1000"), ("ugv", f"waypoint {goal[0]} {goal[1]} 0.4"), ("ugv", "waypoint 1 2"),
+              ("ugv", "waypoint 604020 5792015 0.4 5"), ("ugv", "waypoint 604020 5792015 99"),
+              ("uav", "waypoint 604030 5792017"), ("uav", "waypoint 604030 5792017 2 -5"), ("ugv", "waypoint 604020")]
+    out = os.path.join(WORK, "waypoint")
+    replies = commanded_run(out, script)
+    check(replies[1].startswith("ok "), f"a waypoint is accepted: {replies[1]}")
+    expected = ["error vehicle 'ugv': a waypoint at map (1.00, 2.00) is off the DEM", "error 'waypoint 604020 5792015 0.4 5': expected",
+                "error vehicle 'ugv': waypoint speed 99.000 m/s", "error 'waypoint 604030 5792017': a quadrotor's waypoint needs its height",
+                "error vehicle 'uav': waypoint height -5.00 m", "error 'waypoint 604020': expected"]
+    for reply, want in zip(replies[2:], expected):
+        check(reply.startswith(want), f"'{reply}' starts with '{want}'")
+    with open(os.path.join(out, "trajectories", "ugv_truth.tum")) as f:
+        rows = [[float(x) for x in r.split()[:4]] for r in f if r[0] != "#"]
+    before = [r for r in rows if r[0] <= 4.9]  # its INS aligns for 5 s (the scene's navigation.alignment_s)
+    still = max(((r[1] - before[0][1]) ** 2 + (r[2] - before[0][2]) ** 2) ** 0.5 for r in before)
+    check(still < 0.02, f"the UGV stands still while its INS aligns: {still:.3f} m moved before 4.9 s")
+    end = final_position(out, "ugv")
+    miss = ((end[0] - goal[0]) ** 2 + (end[1] - goal[1]) ** 2) ** 0.5
+    check(miss < 0.5, f"the UGV drove to its waypoint, after its alignment: {miss:.2f} m from it at the end")
+
+
 def test_real_time_and_signals():
     out = os.path.join(WORK, "served_rt")
     began = time.time()
@@ -257,6 +280,7 @@ def main():
     test_outputs_equal_run_and_other_steps()
     test_control_errors_and_waiting()
     test_commands()
+    test_waypoints()
     test_real_time_and_signals()
     return exit_code(WORK)
 

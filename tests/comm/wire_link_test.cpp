@@ -52,17 +52,17 @@ TEST(StampOrder, HandsOnInStampOrderOnlyWhatTheWatermarkHasPassed) {
   EXPECT_EQ(StampOf(out.got[5].message), 50);
 }
 
-TEST(StampOrder, EqualStampsGoByTrueTimeThenSourceThenTypeWhateverTheArrival) {
+TEST(StampOrder, EqualStampsGoBySourceThenTypeThenArrivalNeverByTrueTime) {
   Collect out;
   StampOrder order(out);
-  order.Consume({LaserSource(0), core::Time{5}, TurretSync{}});
-  order.Consume({LaserSource(0), core::Time{5}, LaserScan{}});
-  order.Consume({kImuSource, core::Time{5}, ImuSample{}});
+  order.Consume({LaserSource(0), core::Time{1}, TurretSync{}});
+  order.Consume({LaserSource(0), core::Time{2}, LaserScan{}});
+  order.Consume({kImuSource, core::Time{9}, ImuSample{}});
   order.Consume({kImuSource, core::Time{3}, ImuSample{}});
   order.Flush();
   ASSERT_EQ(out.got.size(), 4u);
-  EXPECT_EQ(out.got[0].t_true, core::Time{3});
-  EXPECT_EQ(out.got[1].source, kImuSource);
+  EXPECT_EQ(out.got[0].t_true, core::Time{9});  // the IMU's first, in arrival order
+  EXPECT_EQ(out.got[1].t_true, core::Time{3});
   EXPECT_TRUE(std::holds_alternative<LaserScan>(out.got[2].message));
   EXPECT_TRUE(std::holds_alternative<TurretSync>(out.got[3].message));
 }

@@ -44,6 +44,8 @@ struct Fleet::Member {
   double stall_s = 0.0;
   bool stopped = false;
   std::optional<ExternalCommand> external;  // replaces the pilot while set
+  std::optional<MissionWaypoint> redirect;  // the pilot's new goal, from the next step on
+  double redirect_wait_s = 0.0;             // how long it stays where it is first
 
   FollowedState Truth() const {
     if (ugv) return {ugv->X_WB(), ugv->v_W(), ugv->w_W()};
@@ -123,6 +125,15 @@ void Fleet::Step(const std::vector<FollowedState>& followed) {
 }
 
 void Fleet::Control(Member& m, const FollowedState& followed) {
+  if (m.redirect) {  // from where the pilot is told the vehicle is, at its height above the ground there
+    const Eigen::Vector3d q = followed.X_WB.translation();
+    VehicleSpec s = m.spec;
+    const double agl = m.ugv ? 0.0 : std::max(0.0, q.z() - ground_.Height(q.x(), q.y()).value_or(q.z()));
+    s.mission = {MissionWaypoint{q.head<2>(), m.redirect->speed_mps, agl, m.redirect_wait_s}, *m.redirect};
+    if (m.ugv_pilot) m.ugv_pilot->Follow(MissionProgress(ground_, s));
+    if (m.quad_pilot) m.quad_pilot->Follow(MissionProgress(ground_, s));
+    m.redirect.reset();
+  }
   const FollowedState truth = m.Truth();
   bool on_dem;
   if (m.ugv) {
@@ -174,6 +185,26 @@ void Fleet::Command(std::size_t k, std::optional<ExternalCommand> command) {
     }
   }
   m.external = std::move(command);
+  m.stall_s = 0.0;
+}
+
+void Fleet::Redirect(std::size_t k, const MissionWaypoint& to, double wait_s) {
+  Member& m = *members_.at(k);
+  if (!ground_.Height(to.xy_W.x(), to.xy_W.y())) {
+    throw core::InputError("vehicle '" + m.spec.name + "': a waypoint at local (" + Fixed(to.xy_W.x(), 2) + ", " +
+                           Fixed(to.xy_W.y(), 2) + ") m is off the DEM");
+  }
+  if (!(to.speed_mps >= 0.01 && to.speed_mps <= 20.0)) {
+    throw core::InputError("vehicle '" + m.spec.name + "': waypoint speed " + Fixed(to.speed_mps, 3) + " m/s, expected one in [0.01, 20]");
+  }
+  if (!(to.agl_m >= 0.0 && to.agl_m <= 1e4) || (m.ugv && to.agl_m != 0.0)) {
+    throw core::InputError("vehicle '" + m.spec.name + "': waypoint height " + Fixed(to.agl_m, 2) + " m above the ground, expected " +
+                           (m.ugv ? "0 for a UGV" : "one in [0, 10000]"));
+  }
+  m.external.reset();
+  m.redirect = to;
+  m.redirect->hold_s = 0.0;
+  m.redirect_wait_s = std::max(0.0, wait_s);
   m.stall_s = 0.0;
 }
 

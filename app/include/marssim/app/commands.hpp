@@ -105,6 +105,22 @@ struct ReplayOptions {
   std::string ports_json;           // the port map, written here when set
 };
 void ReplayCommand(const ReplayOptions& options);
+/// `marssim bridge SCENE --vehicle V`: vehicle V's on-board stack run live on
+/// the wire-frame streams of a rover (or of serve or replay) over TCP; writes
+/// its record, estimate and map as a run does (docs/protocol.md).
+struct BridgeOptions {
+  std::string scene;                         // describes the rover: its sensors' datasheets, mounts, start pose
+  std::vector<core::YamlOverride> overrides;
+  std::string vehicle;
+  std::string out;
+  bool force = false;
+  std::string ports_json;                    // take the vehicle's streams from serve's or replay's port map
+  std::vector<std::string> streams;          // HOST:PORT, one per link of the rover
+  std::string times;                         // a run's records/<v>.times: the estimate on the truth's time axis
+  double connect_timeout_s = 10.0;           // how long a link may refuse before the bridge gives up
+  double stall_s = 2.0;                      // a link silent this long is no longer waited for
+};
+void BridgeCommand(const BridgeOptions& options);
 struct NavigateOptions {
   std::string record;  // RUN/records/<vehicle>.msgs
   std::string out;

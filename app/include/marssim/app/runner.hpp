@@ -64,6 +64,12 @@ class Simulation {
   /// pilot; nullopt gives it back to its pilot. An InputError naming the
   /// vehicle when it follows a script or the command does not fit it.
   void Command(std::size_t vehicle, std::optional<vehicles::ExternalCommand> command);
+  /// Vehicle v's pilot goes from where it is told it is straight to map
+  /// (east, north) at `speed_mps` (a UAV at `agl_m` above the ground there)
+  /// and stays: its mission from the next physics step on, once its INS has
+  /// aligned. An InputError naming the vehicle and the point when it is off
+  /// the DEM, or a value out of range.
+  void Redirect(std::size_t vehicle, double east_m, double north_m, double speed_mps, double agl_m);
 
   /// Clouds, maps, trajectories, truth and summary.json (docs/outputs.md);
   /// advances to the end first.

@@ -25,8 +25,9 @@ class WireLink : public MessageSink {
 
 /// Holds deliveries from several sensors and hands them on in stamp order once
 /// no earlier stamp can still arrive: the caller says so with
-/// Release(watermark). Equal stamps go by true time (where there is one), then
-/// source and message type, then arrival.
+/// Release(watermark). Equal stamps go by source, then message type, then
+/// arrival: the order is a function of the frames and their order per sensor,
+/// which is all that a receiver of per-sensor links has.
 class StampOrder : public MessageSink {
  public:
   explicit StampOrder(MessageSink& next) : next_(next) {}

@@ -77,6 +77,11 @@ class Fleet {
   /// not fit it (wheels for a UGV, rotors for a quadrotor) or a speed is not
   /// finite or beyond its actuator's limit.
   void Command(std::size_t k, std::optional<ExternalCommand> command);
+  /// Vehicle k's own pilot (any external command is dropped) stays where it
+  /// is told it is at the next physics step for `wait_s`, then goes straight
+  /// to `to` and stays there: its mission from then on. An InputError naming a
+  /// waypoint off the DEM or a speed or height outside what a scene's mission may ask.
+  void Redirect(std::size_t k, const MissionWaypoint& to, double wait_s = 0.0);
 
   bool stopped(std::size_t k) const;
   const std::vector<VehicleFault>& faults(std::size_t k) const;

@@ -34,6 +34,8 @@ class UgvPilot {
   UgvPilot(const TerrainSurface& ground, const VehicleSpec& spec);
   UgvCommand Control(const FollowedState& state, double dt);
   const MissionProgress& progress() const { return progress_; }
+  /// Follows another mission from now on (a waypoint commanded over TCP).
+  void Follow(MissionProgress progress) { progress_ = std::move(progress); }
 
  private:
   UgvParams params_;
@@ -49,6 +51,7 @@ class QuadrotorPilot {
   /// Rotor speed commands [rad/s], in the rotor order of quadrotor.hpp.
   std::array<double, 4> Control(const FollowedState& state, double dt);
   const MissionProgress& progress() const { return progress_; }
+  void Follow(MissionProgress progress) { progress_ = std::move(progress); }
 
  private:
   std::array<double, 4> Mix(double thrust, const Eigen::Vector3d& tau) const;

@@ -51,6 +51,7 @@ marssim_test(comm_laser_mount_geometry_test SOURCES comm/laser_mount_geometry_te
 marssim_test(comm_record_test SOURCES comm/record_test.cpp LIBS marssim::comm)
 marssim_test(comm_wire_link_test SOURCES comm/wire_link_test.cpp LIBS marssim::comm)
 marssim_test(comm_frame_stream_test SOURCES comm/frame_stream_test.cpp LIBS marssim::comm)
+marssim_test(comm_fixed_layout_test SOURCES comm/fixed_layout_test.cpp LIBS marssim::comm)
 marssim_test(comm_stream_server_test SOURCES comm/stream_server_test.cpp LIBS marssim::comm)
 marssim_test(comm_scip_test SOURCES comm/scip_test.cpp LIBS marssim::comm)
 

@@ -134,6 +134,34 @@ Json LinkFigures(const comm::FrameLinks& links, const LinkMerge& merge, std::siz
           {"stalls", m.stalls}};
 }
 
+/// Hands on what the links bring until every one has closed or a signal
+/// came; a progress line every 10 s.
+void Relay(comm::FrameLinks& links, LinkMerge& merge, OnboardNavigation& navigation, BridgeMap& map, const ToStack& to_stack) {
+  std::vector<bool> open(links.size(), true);
+  auto next_progress = LinkMerge::Clock::now() + std::chrono::seconds(10);
+  while (!stop_signal() && links.Poll(100)) {
+    for (std::size_t k = 0; k < links.size(); ++k) {
+      if (open[k] && !links.stats(k).open) merge.Close(k);
+      open[k] = links.stats(k).open;
+    }
+    const auto now = LinkMerge::Clock::now();
+    merge.Release(now);
+    map.Add(navigation.TakePlacedScans());
+    if (now >= next_progress) {
+      Log(std::to_string(to_stack.frames()) + " frames to the stack so far");
+      next_progress = now + std::chrono::seconds(10);
+    }
+  }
+}
+
+void WriteReport(const fs::path& path, const std::string& vehicle, const ToStack& to_stack, std::uint64_t truth_refused,
+                 const BridgeMap& map, const comm::FrameLinks& links, const LinkMerge& merge) {
+  Json j = {{"vehicle", vehicle}, {"frames_to_stack", to_stack.frames()}, {"imu_frames", to_stack.imu()},
+            {"truth_frames_refused", truth_refused}, {"map", map.Figures()}, {"links", Json::array()}};
+  for (std::size_t k = 0; k < links.size(); ++k) j["links"].push_back(LinkFigures(links, merge, k));
+  core::WriteFileAtomically(path, j.dump(2) + "\n");
+}
+
 }  // namespace
 
 void BridgeCommand(const BridgeOptions& o) {
@@ -172,15 +200,7 @@ void BridgeCommand(const BridgeOptions& o) {
   std::vector<std::string> names;
   for (const comm::LinkAddress& a : addresses) names.push_back(a.name);
   merge.emplace(names, to_stack, std::chrono::duration_cast<LinkMerge::Clock::duration>(std::chrono::duration<double>(o.stall_s)), Log);
-  std::vector<bool> open(links.size(), true);
-  while (!stop_signal() && links.Poll(100)) {
-    for (std::size_t k = 0; k < links.size(); ++k) {
-      if (open[k] && !links.stats(k).open) merge->Close(k);
-      open[k] = links.stats(k).open;
-    }
-    merge->Release(LinkMerge::Clock::now());
-    map.Add(navigation.TakePlacedScans());
-  }
+  Relay(links, *merge, navigation, map, to_stack);
   if (stop_signal()) Log(std::string(stop_signal() == SIGINT ? "SIGINT" : "SIGTERM") + ": stopped; writing the outputs");
   links.CloseAll();
   merge->Flush();
@@ -192,10 +212,7 @@ void BridgeCommand(const BridgeOptions& o) {
   if (!o.times.empty() && to_stack.imu() != to_stack.times()) {
     Log(o.times + ": has times for " + std::to_string(to_stack.times()) + " IMU frames; " + std::to_string(to_stack.imu()) + " came");
   }
-  Json j = {{"vehicle", o.vehicle}, {"frames_to_stack", to_stack.frames()}, {"imu_frames", to_stack.imu()},
-            {"truth_frames_refused", truth_refused}, {"map", map.Figures()}, {"links", Json::array()}};
-  for (std::size_t k = 0; k < links.size(); ++k) j["links"].push_back(LinkFigures(links, *merge, k));
-  core::WriteFileAtomically((out / "bridge.json").string(), j.dump(2) + "\n");
+  WriteReport(out / "bridge.json", o.vehicle, to_stack, truth_refused, map, links, *merge);
   std::cout << "wrote " << o.out << " (vehicle " << o.vehicle << ", " << to_stack.frames() << " frames from "
             << links.size() << " links)" << std::endl;
 }

@@ -16,6 +16,9 @@ void AddNetwork(CLI::App* c, NetworkOptions& o) {
   c->add_option("--queue-mb", o.queue_mb, "Bytes a client may fall behind before it loses frames [MiB]")
       ->check(Bounded(0.0625, 4096))
       ->capture_default_str();
+  c->add_option("--fixed-byte-order", o.fixed_byte_order,
+                "The fixed-layout ports' byte order: little (the default) or big, or VEHICLE/SENSOR=little|big for one (repeatable)")
+      ->type_name("ORDER");
 }
 
 }  // namespace

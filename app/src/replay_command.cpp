@@ -80,8 +80,7 @@ void ReplayCommand(const ReplayOptions& o) {
   std::size_t connected = 0;
   while (!stop_signal() && connected < o.wait_clients) {
     network.Pump(50);
-    connected = 0;
-    for (const SensorPorts::Stream& s : ports.streams()) connected += network.stats(s.endpoint).clients;
+    connected = ports.stream_clients();
   }
   std::vector<Cursor> cursors;
   for (const RecordInfo& r : records) {

@@ -2,6 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <stdexcept>
+
 #include "marssim/comm/wire.hpp"
 #include "marssim/comm/wire_link.hpp"
 #include "marssim/core/error.hpp"
@@ -24,8 +27,16 @@ class SensorPorts::Publisher : public comm::MessageSink {
     if (port == endpoint_of_source.end()) return;  // a sensor with no port (none today)
     const std::vector<std::uint8_t> frame = comm::Encode(d.message, d.source);
     server_.Publish(port->second, frame.data(), frame.size());
+    const auto fixed = fixed_of_source.find(d.source);
+    if (fixed == fixed_of_source.end()) return;
+    if (const auto record = fixed->second.encoder.Encode(d.message)) server_.Publish(fixed->second.endpoint, record->data(), record->size());
   }
+  struct Fixed {
+    std::size_t endpoint;
+    comm::FixedRecordEncoder encoder;
+  };
   std::map<std::uint16_t, std::size_t> endpoint_of_source;
+  std::map<std::uint16_t, Fixed> fixed_of_source;
   std::map<std::uint16_t, comm::ScipDevice*> scip_of_source;
 
  private:
@@ -61,7 +72,9 @@ std::vector<std::string> SensorPorts::VehiclesOf(const World& world) {
 SensorPorts::SensorPorts(const std::vector<std::string>& vehicles, std::vector<Stream> streams,
                          comm::StreamServer& server, const Plan& plan)
     : server_(server), vehicles_(vehicles) {
-  const std::size_t ports = 1 + streams.size() + (plan.commands ? vehicles.size() : 0);
+  SetByteOrders(streams, plan.fixed_byte_order);
+  const std::size_t commands = plan.commands ? vehicles.size() : 0;
+  const std::size_t ports = 1 + 2 * streams.size() + commands;
   CheckRange("--port-base", plan.base, ports);
   const auto port_at = [&](std::size_t k) { return static_cast<std::uint16_t>(plan.base == 0 ? 0 : plan.base + k); };
   control_ = server.Listen("control", port_at(0), true);
@@ -69,19 +82,21 @@ SensorPorts::SensorPorts(const std::vector<std::string>& vehicles, std::vector<S
   for (std::size_t k = 0; k < streams.size(); ++k) {
     Stream& s = streams[k];
     s.endpoint = server.Listen(s.vehicle + "/" + s.sensor, port_at(k + 1), false);
-    for (std::size_t v = 0; v < vehicles.size(); ++v) {
-      if (vehicles[v] == s.vehicle) publishers_[v]->endpoint_of_source[s.source] = s.endpoint;
-    }
+    PublisherOf(s.vehicle).endpoint_of_source[s.source] = s.endpoint;
   }
   for (std::size_t v = 0; plan.commands && v < vehicles.size(); ++v) {
     command_endpoints_.push_back(server.Listen(vehicles[v] + "/command", port_at(1 + streams.size() + v), true));
   }
-  if (plan.scip_base) OpenScip(vehicles, streams, *plan.scip_base);
+  for (std::size_t k = 0; k < streams.size(); ++k) {
+    Stream& s = streams[k];
+    s.fixed_endpoint = server.Listen(s.vehicle + "/" + s.sensor + "/fixed", port_at(1 + streams.size() + commands + k), false);
+    PublisherOf(s.vehicle).fixed_of_source.emplace(s.source, Publisher::Fixed{s.fixed_endpoint, comm::FixedRecordEncoder(s.fixed_order)});
+  }
+  if (plan.scip_base) OpenScip(streams, *plan.scip_base);
   streams_ = std::move(streams);
 }
 
-void SensorPorts::OpenScip(const std::vector<std::string>& vehicles, const std::vector<Stream>& streams,
-                           std::uint16_t base) {
+void SensorPorts::OpenScip(const std::vector<Stream>& streams, std::uint16_t base) {
   std::size_t lasers = 0;
   for (const Stream& s : streams) lasers += s.source >= comm::kFirstLaserSource;
   CheckRange("--scip-port", base, lasers);
@@ -91,11 +106,43 @@ void SensorPorts::OpenScip(const std::vector<std::string>& vehicles, const std::
     const auto port = static_cast<std::uint16_t>(base == 0 ? 0 : base + scip_.size());
     ScipPort p{k, server_.Listen(s.vehicle + "/" + s.sensor + "/scip", port, true),
                std::make_unique<comm::ScipDevice>(comm::ScipIdentity{s.vehicle + "/" + s.sensor, "marssim"})};
-    for (std::size_t v = 0; v < vehicles.size(); ++v) {
-      if (vehicles[v] == s.vehicle) publishers_[v]->scip_of_source[s.source] = p.device.get();
-    }
+    PublisherOf(s.vehicle).scip_of_source[s.source] = p.device.get();
     scip_.push_back(std::move(p));
   }
+}
+
+SensorPorts::Publisher& SensorPorts::PublisherOf(const std::string& vehicle) {
+  const auto v = std::find(vehicles_.begin(), vehicles_.end(), vehicle);
+  if (v == vehicles_.end()) throw std::logic_error("SensorPorts: a stream of no vehicle '" + vehicle + "'");
+  return *publishers_[static_cast<std::size_t>(v - vehicles_.begin())];
+}
+
+void SensorPorts::SetByteOrders(std::vector<Stream>& streams, const std::vector<std::string>& words) {
+  for (const std::string& word : words) {
+    const std::size_t eq = word.find('=');
+    const std::string name = eq == std::string::npos ? "" : word.substr(0, eq);
+    const std::string order = eq == std::string::npos ? word : word.substr(eq + 1);
+    if (order != "little" && order != "big") {
+      throw core::InputError("--fixed-byte-order " + word + ": expected little, big, or VEHICLE/SENSOR=little|big");
+    }
+    bool named = name.empty();
+    for (Stream& s : streams) {
+      if (!name.empty() && name != s.vehicle + "/" + s.sensor) continue;
+      s.fixed_order = order == "big" ? comm::ByteOrder::kBig : comm::ByteOrder::kLittle;
+      named = true;
+    }
+    if (!named) {
+      std::string known;
+      for (const Stream& s : streams) known += (known.empty() ? "" : ", ") + s.vehicle + "/" + s.sensor;
+      throw core::InputError("--fixed-byte-order " + word + ": no stream '" + name + "'; the streams are " + known);
+    }
+  }
+}
+
+std::size_t SensorPorts::stream_clients() const {
+  std::size_t n = 0;
+  for (const Stream& s : streams_) n += server_.stats(s.endpoint).clients + server_.stats(s.fixed_endpoint).clients;
+  return n;
 }
 
 void SensorPorts::CheckRange(const char* option, std::uint16_t base, std::size_t ports) {
@@ -139,6 +186,13 @@ std::string SensorPorts::Json(const std::string& bind, const std::string& mode) 
     streams.push_back({{"vehicle", s.vehicle}, {"sensor", s.sensor}, {"source", s.source}, {"port", server_.port(s.endpoint)}});
   }
   j["streams"] = streams;
+  nlohmann::ordered_json fixed = nlohmann::ordered_json::array();
+  for (const Stream& s : streams_) {
+    fixed.push_back({{"vehicle", s.vehicle}, {"sensor", s.sensor}, {"port", server_.port(s.fixed_endpoint)},
+                     {"doubles", comm::FixedRecordDoubles(s.source)},
+                     {"byte_order", s.fixed_order == comm::ByteOrder::kBig ? "big" : "little"}});
+  }
+  j["fixed"] = fixed;
   if (!command_endpoints_.empty()) {
     nlohmann::ordered_json commands = nlohmann::ordered_json::array();
     for (std::size_t v = 0; v < vehicles_.size(); ++v) {
@@ -163,6 +217,7 @@ void SensorPorts::Print(std::ostream& out, const std::string& bind) const {
   for (std::size_t v = 0; v < command_endpoints_.size(); ++v) {
     out << vehicles_[v] << "/command  " << bind << ":" << server_.port(command_endpoints_[v]) << "\n";
   }
+  for (const Stream& s : streams_) out << server_.name(s.fixed_endpoint) << "  " << bind << ":" << server_.port(s.fixed_endpoint) << "\n";
   for (const ScipPort& p : scip_) out << server_.name(p.endpoint) << "  " << bind << ":" << server_.port(p.endpoint) << "\n";
   out << std::flush;
 }
@@ -191,7 +246,7 @@ comm::StreamServerConfig ServerConfig(const NetworkOptions& o) {
 }
 
 SensorPorts::Plan PortPlan(const NetworkOptions& o, bool commands) {
-  return {static_cast<std::uint16_t>(o.port_base), commands, static_cast<std::uint16_t>(o.scip_port)};
+  return {static_cast<std::uint16_t>(o.port_base), commands, static_cast<std::uint16_t>(o.scip_port), o.fixed_byte_order};
 }
 
 }  // namespace marssim::app

@@ -14,6 +14,7 @@
 
 #include "marssim/app/commands.hpp"
 #include "marssim/app/world.hpp"
+#include "marssim/comm/fixed_layout.hpp"
 #include "marssim/comm/message_sink.hpp"
 #include "marssim/comm/scip.hpp"
 #include "marssim/comm/stream_server.hpp"
@@ -26,12 +27,18 @@ class SensorPorts {
     std::string vehicle, sensor;  // "ugv1", "imu" | "barometer" | "wheel_encoders" | a laser's name
     std::uint16_t source = 0;     // the frames' source id (comm/message_sink.hpp)
     std::size_t endpoint = 0;
+    std::size_t fixed_endpoint = 0;  // its fixed-layout records' port
+    comm::ByteOrder fixed_order = comm::ByteOrder::kLittle;
   };
   /// Which ports to open; 0 lets the system pick each port of a kind.
   struct Plan {
     std::uint16_t base = 0;                 // the control port; the streams follow it, then the command ports
     bool commands = false;                  // one command port per vehicle
     std::optional<std::uint16_t> scip_base; // one SCIP 2.0 port per laser stream, from here on
+    /// The fixed-layout ports' byte orders (comm/fixed_layout.hpp), one per
+    /// stream after the command ports: "little" | "big" for every port, or
+    /// "VEHICLE/SENSOR=little|big" for one; the last word on a port holds.
+    std::vector<std::string> fixed_byte_order;
   };
   /// Opens the ports of `plan`, the streams in their order. `vehicles`: the
   /// names listener() is indexed by.
@@ -46,6 +53,8 @@ class SensorPorts {
   ~SensorPorts();
   std::size_t control() const { return control_; }
   const std::vector<Stream>& streams() const { return streams_; }
+  /// Clients on the sensor ports, frames and fixed-layout records alike.
+  std::size_t stream_clients() const;
   /// The vehicle whose command port `endpoint` is, if it is one.
   std::optional<std::size_t> CommandedVehicle(std::size_t endpoint) const;
   /// Answers `request` when it came to a SCIP port (false: it did not), and
@@ -63,7 +72,10 @@ class SensorPorts {
 
  private:
   class Publisher;
-  void OpenScip(const std::vector<std::string>& vehicles, const std::vector<Stream>& streams, std::uint16_t base);
+  Publisher& PublisherOf(const std::string& vehicle);
+  void OpenScip(const std::vector<Stream>& streams, std::uint16_t base);
+  /// Each stream's fixed-layout byte order from the plan; an InputError naming a word that is not one.
+  static void SetByteOrders(std::vector<Stream>& streams, const std::vector<std::string>& words);
   /// An InputError naming `option` when `ports` ports from `base` would pass 65535.
   static void CheckRange(const char* option, std::uint16_t base, std::size_t ports);
   comm::StreamServer& server_;

@@ -10,8 +10,11 @@
    prefix of the finished run's, byte for byte, broken off at most inside one
    frame; replay serves every whole frame before the break.
 4. Bad input: a file that is not a record, two records of one vehicle.
+5. The fixed-layout ports (Simulink's TCP/IP Client Receive block): every
+   message of each sensor as a record of doubles in the port's byte order.
 """
 import json
+import math
 import os
 import selectors
 import shutil
@@ -40,7 +43,7 @@ def replay(records, *extra):
         os.remove(ports_file)
     n_streams = sum(len(by_source(record_frames(r)[0])) for r in records)
     proc = subprocess.Popen([MARSSIM, "replay", *records, "--port-base", "0", "--scip-port", "0", "--ports-json", ports_file,
-                             "--wait-clients", str(n_streams), *extra],
+                             "--wait-clients", str(2 * n_streams), "--fixed-byte-order", "ugv/imu=big", *extra],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     while not os.path.exists(ports_file):
         if proc.poll() is not None:
@@ -49,10 +52,11 @@ def replay(records, *extra):
     with open(ports_file) as f:
         ports = json.load(f)
     sel, data = selectors.DefaultSelector(), {}
-    for s in ports["streams"]:
+    for s in ports["streams"] + ports["fixed"]:
+        key = (s["vehicle"], s["source"]) if "source" in s else (s["vehicle"], s["sensor"], s["byte_order"], s["doubles"])
         sock = socket.create_connection(("127.0.0.1", s["port"]))
-        data[(s["vehicle"], s["source"])] = bytearray()
-        sel.register(sock, selectors.EVENT_READ, (s["vehicle"], s["source"]))
+        data[key] = bytearray()
+        sel.register(sock, selectors.EVENT_READ, key)
     began = time.time()
     while sel.get_map():
         for key, _ in sel.select(1.0):
@@ -66,6 +70,50 @@ def replay(records, *extra):
     stdout, stderr = proc.communicate(timeout=120)
     check(proc.returncode == 0, f"replay exits 0 ({proc.returncode}): {stderr[-300:]}")
     return data, wall, stdout, stderr
+
+
+def fixed_records(frames):
+    """What the fixed-layout port of these frames' sensor must send (comm/fixed_layout.hpp)."""
+    out, sync, nan = [], [math.nan] * 3, math.nan
+    for f in frames:
+        kind, p = f[5], f[12:-4]
+        stamp = struct.unpack_from("<q", p)[0] * 1e-9
+        if kind == 1:
+            out.append([stamp, *struct.unpack_from("<6d", p, 8)])
+        elif kind == 2:
+            out.append([stamp, struct.unpack_from("<d", p, 8)[0]])
+        elif kind == 6:
+            out.append([stamp, *(float(c) for c in struct.unpack_from("<4q", p, 8))])
+        elif kind == 4:
+            sync = [stamp, *struct.unpack_from("<2d", p, 8)]
+        elif kind == 3:
+            period, steps, front, first, n = struct.unpack_from("<qiiiI", p, 8)
+            ranges = struct.unpack_from(f"<{n}f", p, 32)
+            status = p[32 + 4 * n:32 + 5 * n]
+            beams = [r if s == 0 else (nan if s == 1 else -1.0) for r, s in zip(ranges, status)]
+            out.append([stamp, period * 1e-9, steps, front, first, n, *sync, *beams, *[nan] * (1440 - n)])
+    return out
+
+
+def check_fixed(records, ports, data):
+    """Every fixed-layout port sends each message of its sensor as a record of
+    doubles in its byte order, equal to the frame's values (NaN for NaN)."""
+    for path in records:
+        vehicle = os.path.basename(path)[:-5]
+        frames = by_source(record_frames(path)[0])
+        for s in ports["fixed"]:
+            if s["vehicle"] != vehicle:
+                continue
+            source = next(t["source"] for t in ports["streams"] if t["vehicle"] == vehicle and t["sensor"] == s["sensor"])
+            want = fixed_records(frames[source])
+            raw = data[(vehicle, s["sensor"], s["byte_order"], s["doubles"])]
+            n = s["doubles"]
+            order = ">" if s["byte_order"] == "big" else "<"
+            got = [list(struct.unpack_from(f"{order}{n}d", raw, 8 * n * i)) for i in range(len(raw) // (8 * n))]
+            same = len(raw) % (8 * n) == 0 and len(got) == len(want) and all(
+                all(a == b or (math.isnan(a) and math.isnan(b)) for a, b in zip(g, w)) for g, w in zip(got, want))
+            check(same, f"{vehicle}/{s['sensor']} fixed layout ({n} doubles, {s['byte_order']}-endian): "
+                        f"{len(got)} records, {len(want)} expected, equal")
 
 
 def check_served(records, data):
@@ -87,6 +135,8 @@ def main():
 
     data, _, stdout, _ = replay(records, "--speed", "0")
     check_served(records, data)
+    with open(os.path.join(WORK, "ports.json")) as f:
+        check_fixed(records, json.load(f), data)
     total = sum(len(record_frames(r)[0]) for r in records)
     check(f"replayed {total} frames of {len(records)} records" in stdout, f"replay counts {total} frames: {stdout[-80:]}")
 
@@ -119,7 +169,9 @@ def main():
     check(tail == 0 or "breaks off at byte" in stderr, "a broken-off frame is reported")
 
     for bad, expected in [([os.path.join(run, "summary.json")], "expected a message record"),
-                          ([records[0], records[0]], "a second record of vehicle")]:
+                          ([records[0], records[0]], "a second record of vehicle"),
+                          ([records[0], "--fixed-byte-order", "middle"], "expected little, big"),
+                          ([records[0], "--fixed-byte-order", "ugv/lidar=big"], "no stream 'ugv/lidar'")]:
         p = subprocess.run([MARSSIM, "replay", *bad, "--port-base", "0"], capture_output=True, text=True, timeout=60)
         check(p.returncode == 2 and expected in p.stderr and p.stderr.count("\n") == 1,
               f"{bad[-1]}: exit {p.returncode}, '{p.stderr.strip()}'")

@@ -87,6 +87,7 @@ struct NetworkOptions {
   int port_base = 10900;          // the control port; the streams follow. 0: the system picks every port
   int scip_port = 10940;          // the first laser's SCIP 2.0 port; the others follow. 0: the system picks
   double queue_mb = 8.0;          // per client; a client further behind loses frames
+  std::vector<std::string> fixed_byte_order;  // the fixed-layout ports': "little" | "big" | "VEHICLE/SENSOR=little|big"
 };
 struct ServeOptions {
   RunCommandOptions run;

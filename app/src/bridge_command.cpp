@@ -49,12 +49,17 @@ std::vector<comm::LinkAddress> LinksFromPortsJson(const std::string& path, const
   if (j.is_discarded() || !j.contains("bind") || !j.contains("streams") || !j["streams"].is_array()) {
     throw core::InputError(path + ": not a port map of marssim serve or replay (expected 'bind' and 'streams')");
   }
-  std::string host = j["bind"].get<std::string>();
-  if (host == "0.0.0.0") host = "127.0.0.1";
   std::vector<comm::LinkAddress> links;
-  for (const Json& s : j["streams"]) {
-    if (s.value("vehicle", "") != vehicle) continue;
-    links.push_back({vehicle + "/" + s.value("sensor", "?"), host, s.value<std::uint16_t>("port", 0)});
+  try {
+    std::string host = j["bind"].get<std::string>();
+    if (host == "0.0.0.0") host = "127.0.0.1";
+    for (const Json& s : j["streams"]) {
+      if (s.at("vehicle").get<std::string>() != vehicle) continue;
+      const std::string name = vehicle + "/" + s.at("sensor").get<std::string>();
+      links.push_back(comm::ParseLinkAddress(path + ": " + name, host + ":" + std::to_string(s.at("port").get<int>())));
+    }
+  } catch (const Json::exception& e) {
+    throw core::InputError(path + ": not a port map of marssim serve or replay (" + e.what() + ")");
   }
   if (links.empty()) throw core::InputError(path + ": no streams of vehicle '" + vehicle + "'");
   return links;

@@ -28,7 +28,14 @@ void FrameStream::Feed(const std::uint8_t* data, std::size_t size) {
 void FrameStream::Fault(std::uint64_t& counter, const std::string& what) {
   ++counter;
   quiet_ = true;  // the bytes up to the next frame are this fault's, not garbage of their own
-  on_fault_("byte " + std::to_string(offset_ + start_) + ": " + what);
+  Report(what);
+}
+
+void FrameStream::Report(const std::string& what) {
+  // A hostile or broken sender must not flood the log: the counts go on.
+  if (++reported_ > kMaxReports) return;
+  on_fault_("byte " + std::to_string(offset_ + start_) + ": " + what +
+            (reported_ == kMaxReports ? " (further faults of this link are counted, not logged)" : ""));
 }
 
 bool FrameStream::CutOne() {
@@ -52,10 +59,7 @@ bool FrameStream::CutOne() {
     Skip(skip);
     return magic != p + n;
   }
-  if (garbage_ > 0 && !quiet_) {
-    on_fault_("byte " + std::to_string(offset_ + start_) + ": " + std::to_string(garbage_) +
-              " bytes before it began no frame (skipped)");
-  }
+  if (garbage_ > 0 && !quiet_) Report(std::to_string(garbage_) + " bytes before it began no frame (skipped)");
   garbage_ = 0;
   quiet_ = false;
   if (n < kHeaderBytes) return false;

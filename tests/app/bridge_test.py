@@ -197,12 +197,16 @@ def check_bad_command_lines(run):
     bad_ports = os.path.join(WORK, "bad_ports.json")
     with open(bad_ports, "w") as f:
         f.write("{ not json")
+    wrong_port = os.path.join(WORK, "wrong_port.json")
+    with open(wrong_port, "w") as f:
+        f.write('{"bind": "127.0.0.1", "streams": [{"vehicle": "ugv", "sensor": "imu", "port": "x"}]}')
     cases = [
         (["--vehicle", "ugv", "--stream", f"127.0.0.1:{port}", "--connect-timeout-s", "0.3"], "did not accept a connection"),
         (["--vehicle", "rover9", "--stream", "127.0.0.1:1"], "no vehicle 'rover9'"),
         (["--vehicle", "ugv", "--stream", "localhost:80"], "is not HOST:PORT"),
         (["--vehicle", "ugv", "--stream", "127.0.0.1:70000"], "is not HOST:PORT"),
         (["--vehicle", "ugv", "--ports-json", bad_ports], "not a port map"),
+        (["--vehicle", "ugv", "--ports-json", wrong_port], "type must be number"),
         (["--vehicle", "ugv"], "expected --ports-json FILE or --stream"),
         (["--vehicle", "ugv", "--stream", "127.0.0.1:1", "--times", os.path.join(run, "summary.json")], "summary.json"),
     ]

@@ -87,6 +87,18 @@ TEST(FrameStream, FindsTheNextFrameAfterEachKindOfDamage) {
   EXPECT_EQ(r.faults[0].rfind("byte " + std::to_string(Imu(1).size() + 6) + ":", 0), 0u) << r.faults[0];
 }
 
+TEST(FrameStream, AFloodOfFalseStartsIsCountedButLoggedOnlyTwentyTimes) {
+  Bytes link;
+  for (int i = 0; i < 1000; ++i) Append(link, {'M', 'S', 'I', 'M', 9});
+  Append(link, Imu(1));
+  Received r;
+  r.FeedInPieces(link, 64);
+  EXPECT_EQ(r.stream.counts().bad_version, 1000u);
+  ASSERT_EQ(r.faults.size(), FrameStream::kMaxReports);
+  EXPECT_NE(r.faults.back().find("counted, not logged"), std::string::npos) << r.faults.back();
+  EXPECT_EQ(r.stamps, std::vector<core::Time>{1});
+}
+
 TEST(FrameStream, HoldsHalfAFrameUntilTheRestComesAndSaysWhatBrokeOff) {
   const Bytes frame = Imu(1);
   Received r;

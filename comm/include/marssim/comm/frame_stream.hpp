@@ -24,8 +24,10 @@ struct FrameStreamCounts {
 
 class FrameStream {
  public:
+  static constexpr std::uint64_t kMaxReports = 20;
   using FrameSink = std::function<void(Frame&&)>;
-  /// One line per damaged frame or run of garbage, naming what was wrong.
+  /// One line per damaged frame or run of garbage, naming what was wrong; the
+  /// first kMaxReports of them (the counts go on).
   using FaultSink = std::function<void(const std::string&)>;
   FrameStream(FrameSink on_frame, FaultSink on_fault) : on_frame_(std::move(on_frame)), on_fault_(std::move(on_fault)) {}
 
@@ -44,6 +46,7 @@ class FrameStream {
   bool CutOne();
   void Skip(std::size_t n) { start_ += n; }
   void Fault(std::uint64_t& counter, const std::string& what);
+  void Report(const std::string& what);
 
   FrameSink on_frame_;
   FaultSink on_fault_;
@@ -52,6 +55,7 @@ class FrameStream {
   std::uint64_t offset_ = 0;   // the link's byte offset of buffer_[0]
   std::uint64_t garbage_ = 0;  // bytes skipped since the last frame or fault, reported together
   bool quiet_ = false;         // after a fault: its frame's bytes are skipped unreported
+  std::uint64_t reported_ = 0;
   FrameStreamCounts counts_;
 };
 

@@ -1,1 +1,1 @@
-marssim_module(comm SOURCES src/laser_scan.cpp src/laser_mount_geometry.cpp src/record.cpp src/wire.cpp src/wire_link.cpp src/frame_stream.cpp src/frame_links.cpp src/fixed_layout.cpp src/stream_server.cpp src/scip.cpp DEPENDS marssim::core Eigen3::Eigen)
+marssim_module(comm SOURCES src/laser_scan.cpp src/laser_mount_geometry.cpp src/record.cpp src/wire.cpp src/wire_link.cpp src/frame_stream.cpp src/frame_links.cpp src/fixed_layout.cpp src/scip_reader.cpp src/stream_server.cpp src/scip.cpp DEPENDS marssim::core Eigen3::Eigen)

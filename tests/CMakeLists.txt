@@ -52,6 +52,7 @@ marssim_test(comm_record_test SOURCES comm/record_test.cpp LIBS marssim::comm)
 marssim_test(comm_wire_link_test SOURCES comm/wire_link_test.cpp LIBS marssim::comm)
 marssim_test(comm_frame_stream_test SOURCES comm/frame_stream_test.cpp LIBS marssim::comm)
 marssim_test(comm_fixed_layout_test SOURCES comm/fixed_layout_test.cpp LIBS marssim::comm)
+marssim_test(comm_scip_reader_test SOURCES comm/scip_reader_test.cpp LIBS marssim::comm)
 marssim_test(comm_stream_server_test SOURCES comm/stream_server_test.cpp LIBS marssim::comm)
 marssim_test(comm_scip_test SOURCES comm/scip_test.cpp LIBS marssim::comm)
 
@@ -122,7 +123,7 @@ foreach(t scene_config runner evaluation outputs cli bad_input_catalogue render_
   marssim_test(app_${t}_test SOURCES app/${t}_test.cpp LIBS marssim::app)
 endforeach()
 # Units private to the runner (app/src), tested through their own headers.
-foreach(t inertial_sensors inertial_navigation truth_streams true_times navigation_evaluation onboard_navigation link_merge sweep_plan process_pool aggregate slurm_sweep svg_plot report)
+foreach(t inertial_sensors inertial_navigation truth_streams true_times navigation_evaluation onboard_navigation link_merge scip_stamps sweep_plan process_pool aggregate slurm_sweep svg_plot report)
   marssim_test(app_${t}_test SOURCES app/${t}_test.cpp LIBS marssim::app)
   target_include_directories(app_${t}_test PRIVATE ${PROJECT_SOURCE_DIR}/app/src)
 endforeach()

@@ -1,6 +1,7 @@
 // `marssim bridge SCENE --vehicle V --out DIR`: vehicle V's on-board stack run
 // live on the wire-frame streams of a rover — or of `marssim serve` or
-// `marssim replay` — over TCP (docs/protocol.md). The scene describes the
+// `marssim replay` — over TCP, and on lasers read over SCIP 2.0
+// (docs/protocol.md). The scene describes the
 // rover: what its stack knows of its hardware and where it starts. The links'
 // frames are merged into the stamp order a run hands its stack, so a bridge
 // fed by a replay of a run's record reproduces the run's estimate byte for byte.
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 
 #include "marssim/app/commands.hpp"
@@ -21,6 +23,7 @@
 #include "marssim/estimation/occupancy_mapper.hpp"
 #include "link_merge.hpp"
 #include "onboard_navigation.hpp"
+#include "scip_stamps.hpp"
 #include "stop_signals.hpp"
 #include "true_times.hpp"
 
@@ -57,6 +60,7 @@ std::vector<comm::LinkAddress> LinksFromPortsJson(const std::string& path, const
       if (s.at("vehicle").get<std::string>() != vehicle) continue;
       const std::string name = vehicle + "/" + s.at("sensor").get<std::string>();
       links.push_back(comm::ParseLinkAddress(path + ": " + name, host + ":" + std::to_string(s.at("port").get<int>())));
+      links.back().name = name;
     }
   } catch (const Json::exception& e) {
     throw core::InputError(path + ": not a port map of marssim serve or replay (" + e.what() + ")");
@@ -64,6 +68,82 @@ std::vector<comm::LinkAddress> LinksFromPortsJson(const std::string& path, const
   if (links.empty()) throw core::InputError(path + ": no streams of vehicle '" + vehicle + "'");
   return links;
 }
+
+/// The --scip links: each laser named, by its source, on its HOST:PORT.
+std::vector<comm::LinkAddress> ScipLinks(const World& w, std::size_t v, const std::vector<std::string>& words) {
+  std::vector<comm::LinkAddress> links;
+  const std::vector<LaserInstance>& lasers = w.vehicles[v].lasers;
+  for (const std::string& word : words) {
+    const std::size_t eq = word.find('=');
+    const std::string name = word.substr(0, eq == std::string::npos ? 0 : eq);
+    std::size_t k = 0;
+    while (k < lasers.size() && lasers[k].name != name) ++k;
+    if (k == lasers.size()) {
+      std::string known;
+      for (const LaserInstance& l : lasers) known += (known.empty() ? "" : ", ") + l.name;
+      throw core::InputError("--scip " + word + ": expected LASER=HOST:PORT with LASER one of the vehicle's lasers (" +
+                             (known.empty() ? "it has none" : known) + ")");
+    }
+    comm::LinkAddress a = comm::ParseLinkAddress("--scip " + word, word.substr(eq + 1));
+    a.name = w.vehicles[v].name + "/" + name + " (SCIP)";
+    a.scip_source = comm::LaserSource(k);
+    links.push_back(a);
+  }
+  return links;
+}
+
+/// Where the links' frames go: a laser read over SCIP takes its scans from its
+/// SCIP link (on its sync pulses' stamps, ScipStamps) and no more from the
+/// wire; truth never goes on.
+class Intake {
+ public:
+  Intake(const World& w, std::size_t v, const std::vector<comm::LinkAddress>& links) : links_(links) {
+    for (std::size_t k = 0; k < links.size(); ++k) {
+      if (!links[k].scip_source) continue;
+      const std::size_t laser = *links[k].scip_source - comm::kFirstLaserSource;
+      scip_.emplace(*links[k].scip_source, Scip{k, ScipStamps(w.config.vehicles[v].lasers[laser].mount == "turret")});
+    }
+  }
+  void Take(std::size_t k, comm::Frame&& f, LinkMerge& merge) {
+    const auto now = LinkMerge::Clock::now();
+    if (std::holds_alternative<comm::TruthPose>(f.message)) {  // the stack never takes the simulator's truth
+      if (truth_refused_++ == 0) Log(links_[k].name + ": a truth-pose frame; dropped (and any more, counted)");
+      return;
+    }
+    const auto scip = scip_.find(f.source);
+    if (scip == scip_.end()) return merge.Add(k, f, now);
+    Scip& s = scip->second;
+    auto add = [&](std::vector<comm::LaserScan>&& scans) {
+      for (comm::LaserScan& scan : scans) merge.Add(s.link, comm::Frame{f.source, std::move(scan)}, now);
+    };
+    if (links_[k].scip_source) return add(s.stamps.AddScan(std::get<comm::LaserScan>(std::move(f.message))));
+    if (std::holds_alternative<comm::LaserScan>(f.message)) {
+      ++replaced_;  // the wire's copy of a scan the SCIP link brings
+      return;
+    }
+    if (const auto* sync = std::get_if<comm::TurretSync>(&f.message)) {
+      const core::Time stamp = sync->stamp;
+      merge.Add(k, f, now);
+      return add(s.stamps.AddSync(stamp));
+    }
+    merge.Add(k, f, now);
+  }
+  Json Figures() const {
+    std::uint64_t unmatched = 0;
+    for (const auto& [source, s] : scip_) unmatched += s.stamps.unmatched();
+    return {{"truth_frames_refused", truth_refused_}, {"wire_scans_replaced_by_scip", replaced_},
+            {"scip_scans_without_sync", unmatched}};
+  }
+
+ private:
+  struct Scip {
+    std::size_t link;
+    ScipStamps stamps;
+  };
+  const std::vector<comm::LinkAddress>& links_;
+  std::map<std::uint16_t, Scip> scip_;
+  std::uint64_t truth_refused_ = 0, replaced_ = 0;
+};
 
 /// After the merge: the record of what the stack was handed, then the stack,
 /// each IMU frame with its true time when a times file gives them.
@@ -159,10 +239,12 @@ void Relay(comm::FrameLinks& links, LinkMerge& merge, OnboardNavigation& navigat
   }
 }
 
-void WriteReport(const fs::path& path, const std::string& vehicle, const ToStack& to_stack, std::uint64_t truth_refused,
+void WriteReport(const fs::path& path, const std::string& vehicle, const ToStack& to_stack, const Intake& intake,
                  const BridgeMap& map, const comm::FrameLinks& links, const LinkMerge& merge) {
-  Json j = {{"vehicle", vehicle}, {"frames_to_stack", to_stack.frames()}, {"imu_frames", to_stack.imu()},
-            {"truth_frames_refused", truth_refused}, {"map", map.Figures()}, {"links", Json::array()}};
+  Json j = {{"vehicle", vehicle}, {"frames_to_stack", to_stack.frames()}, {"imu_frames", to_stack.imu()}};
+  j.update(intake.Figures());
+  j["map"] = map.Figures();
+  j["links"] = Json::array();
   for (std::size_t k = 0; k < links.size(); ++k) j["links"].push_back(LinkFigures(links, merge, k));
   core::WriteFileAtomically(path, j.dump(2) + "\n");
 }
@@ -181,18 +263,10 @@ void BridgeCommand(const BridgeOptions& o) {
   if (!o.times.empty()) true_times = ReadTrueTimes(o.times);
 
   // The links first: nothing is written for a rover that does not answer.
+  for (comm::LinkAddress& a : ScipLinks(w, v, o.scip)) addresses.push_back(std::move(a));
   std::optional<LinkMerge> merge;
-  std::uint64_t truth_refused = 0;
-  comm::FrameLinks links(
-      addresses,
-      [&](std::size_t k, comm::Frame&& f) {
-        if (std::holds_alternative<comm::TruthPose>(f.message)) {  // the stack never takes the simulator's truth
-          if (truth_refused++ == 0) Log(addresses[k].name + ": a truth-pose frame; dropped (and any more, counted)");
-          return;
-        }
-        merge->Add(k, f, LinkMerge::Clock::now());
-      },
-      Log);
+  Intake intake(w, v, addresses);
+  comm::FrameLinks links(addresses, [&](std::size_t k, comm::Frame&& f) { intake.Take(k, std::move(f), *merge); }, Log);
   const StopSignals signals;
   links.Connect(o.connect_timeout_s);
   Log("connected to " + std::to_string(links.size()) + " links of vehicle '" + o.vehicle + "'");
@@ -217,7 +291,7 @@ void BridgeCommand(const BridgeOptions& o) {
   if (!o.times.empty() && to_stack.imu() != to_stack.times()) {
     Log(o.times + ": has times for " + std::to_string(to_stack.times()) + " IMU frames; " + std::to_string(to_stack.imu()) + " came");
   }
-  WriteReport(out / "bridge.json", o.vehicle, to_stack, truth_refused, map, links, *merge);
+  WriteReport(out / "bridge.json", o.vehicle, to_stack, intake, map, links, *merge);
   std::cout << "wrote " << o.out << " (vehicle " << o.vehicle << ", " << to_stack.frames() << " frames from "
             << links.size() << " links)" << std::endl;
 }

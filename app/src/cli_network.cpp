@@ -62,6 +62,8 @@ void AddBridge(CLI::App& app, BridgeOptions& o) {
   c->add_flag("--force", o.force, "Replace an earlier run's outputs in a non-empty --out (removes only what marssim writes)");
   auto* ports = c->add_option("--ports-json", o.ports_json, "Take the vehicle's streams from marssim serve's or replay's port map");
   c->add_option("--stream", o.streams, "HOST:PORT of one of the rover's links (repeatable)")->excludes(ports);
+  c->add_option("--scip", o.scip, "LASER=HOST:PORT: that laser's scans read from a UTM-30LX over SCIP 2.0 (repeatable)")
+      ->type_name("LASER=HOST:PORT");
   c->add_option("--times", o.times, "A run's records/<vehicle>.times: the estimate on the truth's time axis (evaluation)");
   c->add_option("--connect-timeout-s", o.connect_timeout_s, "How long a link may refuse to connect [s]")
       ->check(Bounded(0, 86400))

@@ -34,8 +34,22 @@ struct FrameLinks::Link {
   LinkAddress address;
   int fd = -1;
   std::uint64_t bytes = 0;
-  std::unique_ptr<FrameStream> stream;
+  std::unique_ptr<FrameStream> stream;  // a wire link
+  std::unique_ptr<ScipReader> scip;     // or a SCIP link
   std::size_t broke_off = 0;
+
+  std::size_t pending_bytes() const { return stream ? stream->pending_bytes() : scip->pending_bytes(); }
+  FrameStreamCounts counts() const {
+    if (stream) return stream->counts();
+    FrameStreamCounts c;
+    c.frames = scip->counts().scans;
+    c.undecodable = scip->counts().bad_replies;
+    return c;
+  }
+  /// What it says to the other end; a failure shows when the link is read.
+  void Say(const std::string& bytes) const {
+    if (!bytes.empty()) (void)::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL);
+  }
 };
 
 FrameLinks::FrameLinks(std::vector<LinkAddress> addresses, FrameSink on_frame, Log log)
@@ -44,8 +58,12 @@ FrameLinks::FrameLinks(std::vector<LinkAddress> addresses, FrameSink on_frame, L
     auto link = std::make_unique<Link>();
     link->address = std::move(addresses[i]);
     const std::string name = link->address.name;
-    link->stream = std::make_unique<FrameStream>([this, i](Frame&& f) { on_frame_(i, std::move(f)); },
-                                                 [this, name](const std::string& why) { log_(name + ": " + why); });
+    auto log = [this, name](const std::string& why) { log_(name + ": " + why); };
+    if (const auto source = link->address.scip_source) {
+      link->scip = std::make_unique<ScipReader>([this, i, s = *source](LaserScan&& scan) { on_frame_(i, Frame{s, std::move(scan)}); }, log);
+    } else {
+      link->stream = std::make_unique<FrameStream>([this, i](Frame&& f) { on_frame_(i, std::move(f)); }, log);
+    }
     links_.push_back(std::move(link));
   }
 }
@@ -95,14 +113,15 @@ void FrameLinks::Connect(double timeout_s) {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
+    if (l->scip) l->Say(ScipReader::Greeting());
   }
 }
 
 void FrameLinks::Close(Link& l, const std::string& why) {
   ::close(l.fd);
   l.fd = -1;
-  l.broke_off = l.stream->pending_bytes();
-  std::string line = l.address.name + ": " + why + " after " + std::to_string(l.stream->counts().frames) + " frames";
+  l.broke_off = l.pending_bytes();
+  std::string line = l.address.name + ": " + why + " after " + std::to_string(l.counts().frames) + " frames";
   if (l.broke_off > 0) line += ", in the middle of a frame (" + std::to_string(l.broke_off) + " bytes dropped)";
   log_(line);
 }
@@ -124,7 +143,8 @@ bool FrameLinks::Poll(int timeout_ms) {
     const ssize_t n = ::recv(l.fd, buffer, sizeof buffer, 0);
     if (n > 0) {
       l.bytes += static_cast<std::uint64_t>(n);
-      l.stream->Feed(buffer, static_cast<std::size_t>(n));
+      if (l.stream) l.stream->Feed(buffer, static_cast<std::size_t>(n));
+      if (l.scip) l.Say(l.scip->Feed(buffer, static_cast<std::size_t>(n)));
     } else if (n == 0) {
       Close(l, "the link closed");
     } else if (errno != EAGAIN && errno != EINTR) {
@@ -147,7 +167,7 @@ const LinkAddress& FrameLinks::address(std::size_t link) const { return links_.a
 
 LinkStats FrameLinks::stats(std::size_t link) const {
   const Link& l = *links_.at(link);
-  return {l.fd >= 0, l.bytes, l.stream->counts(), l.broke_off};
+  return {l.fd >= 0, l.bytes, l.counts(), l.broke_off};
 }
 
 }  // namespace marssim::comm

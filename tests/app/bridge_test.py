@@ -7,8 +7,9 @@
    and paced at --speed 4: a bridge on each vehicle that navigates reproduces the run's record,
    estimate, cloud and map byte for byte (with the run's true times); without
    them, every column but t_true_s.
-2. `marssim serve --lockstep` with a bridge on a vehicle's streams: the
-   bridge's estimate is the one the served run wrote.
+2. `marssim serve --lockstep` with a bridge on a vehicle's streams and its
+   laser's SCIP 2.0 port: the bridge's record, cloud and map are the served
+   run's, byte for byte, its scans read over SCIP.
 3. A fake rover whose links carry the run's frames with damage between them —
    garbage, a wrong CRC, an oversized length, an unknown type, another wire
    version, a truth pose — and a link that breaks off in the middle of a
@@ -207,6 +208,8 @@ def check_bad_command_lines(run):
         (["--vehicle", "ugv", "--stream", "127.0.0.1:70000"], "is not HOST:PORT"),
         (["--vehicle", "ugv", "--ports-json", bad_ports], "not a port map"),
         (["--vehicle", "ugv", "--ports-json", wrong_port], "type must be number"),
+        (["--vehicle", "ugv", "--stream", "127.0.0.1:1", "--scip", "lidar=127.0.0.1:2"], "LASER one of the vehicle's lasers"),
+        (["--vehicle", "ugv", "--stream", "127.0.0.1:1", "--scip", "utm_turret=127.0.0.1"], "is not HOST:PORT"),
         (["--vehicle", "ugv"], "expected --ports-json FILE or --stream"),
         (["--vehicle", "ugv", "--stream", "127.0.0.1:1", "--times", os.path.join(run, "summary.json")], "summary.json"),
     ]
@@ -238,16 +241,23 @@ def main():
     served = os.path.join(WORK, "served")
     proc, ports = start_serve(MARSSIM, SCENE, served, "--lockstep")
     out = os.path.join(WORK, "bridge_served")
-    b = bridge(vehicles[-1], out, "--ports-json", os.path.join(served, "ports.json"), "--stall-s", "60")
-    line = b.stderr.readline()  # the bridge connects before the first step
-    check("connected to" in line, f"the bridge connects to serve's streams: {line.strip()}")
+    scip = next(s["port"] for s in ports["scip"] if s["vehicle"] == vehicles[-1])
+    laser = next(s["laser"] for s in ports["scip"] if s["vehicle"] == vehicles[-1])
+    b = bridge(vehicles[-1], out, "--ports-json", os.path.join(served, "ports.json"), "--scip", f"{laser}=127.0.0.1:{scip}",
+               "--stall-s", "60")
+    lines = [b.stderr.readline(), b.stderr.readline()]  # connected, and scanning, before the first step
+    check("connected to" in lines[0] and "SCIP: scanning steps 0 to 1080" in lines[1],
+          f"the bridge connects to serve's streams and its laser's SCIP port: {lines}")
     control = socket.create_connection(("127.0.0.1", ports["control"]))
     control.sendall(b"finish\n")
     control.recv(100)
     proc.communicate(timeout=300)
     finish(b, "bridge on serve --lockstep")
-    same_outputs(served, out, vehicles[-1], "serve --lockstep, bridge", OUTPUTS[:1] + OUTPUTS[3:])
+    same_outputs(served, out, vehicles[-1], "serve --lockstep, bridge with the laser over SCIP", OUTPUTS[:1] + OUTPUTS[3:])
     check_without_truth(served, out, vehicles[-1])
+    report = json.load(open(os.path.join(out, "bridge.json")))
+    check(report["wire_scans_replaced_by_scip"] == report["links"][-1]["frames"] > 400 and report["scip_scans_without_sync"] == 0,
+          f"every scan came over SCIP, on its sync pulse: {report['links'][-1]['frames']} scans")
 
     check_faults(run, vehicles[-1])
     check_sigterm(run, vehicles[-1])

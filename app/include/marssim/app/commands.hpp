@@ -117,6 +117,7 @@ struct BridgeOptions {
   bool force = false;
   std::string ports_json;                    // take the vehicle's streams from serve's or replay's port map
   std::vector<std::string> streams;          // HOST:PORT, one per link of the rover
+  std::vector<std::string> scip;             // LASER=HOST:PORT: that laser's scans read over SCIP 2.0
   std::string times;                         // a run's records/<v>.times: the estimate on the truth's time axis
   double connect_timeout_s = 10.0;           // how long a link may refuse before the bridge gives up
   double stall_s = 2.0;                      // a link silent this long is no longer waited for

@@ -1,15 +1,18 @@
 #pragma once
 // TCP client links to streams of wire frames — the sensor ports of `marssim
 // serve` or `marssim replay`, or a real rover's — each cut into frames by a
-// FrameStream. Plain POSIX sockets and poll(), on the caller's thread: a
+// FrameStream, and to laser scanners over SCIP 2.0, each read by a
+// ScipReader. Plain POSIX sockets and poll(), on the caller's thread: a
 // receiver has nothing to do but wait for its links.
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "marssim/comm/frame_stream.hpp"
+#include "marssim/comm/scip_reader.hpp"
 
 namespace marssim::comm {
 
@@ -18,6 +21,9 @@ struct LinkAddress {
   std::string name;
   std::string host;  // an IPv4 address
   std::uint16_t port = 0;
+  /// Set: the link is a laser's SCIP 2.0 port (scip_reader.hpp), whose scans
+  /// become frames of this source; else it carries wire frames.
+  std::optional<std::uint16_t> scip_source;
 };
 /// "HOST:PORT", with an IPv4 host; an InputError naming `what` and the text otherwise.
 LinkAddress ParseLinkAddress(const std::string& what, const std::string& text);
@@ -26,7 +32,7 @@ LinkAddress ParseLinkAddress(const std::string& what, const std::string& text);
 struct LinkStats {
   bool open = false;
   std::uint64_t bytes = 0;
-  FrameStreamCounts frames;
+  FrameStreamCounts frames;         // of a SCIP link: frames are its scans, undecodable its bad replies
   std::size_t broke_off_bytes = 0;  // of a frame cut short when the link closed
 };
 

@@ -25,11 +25,7 @@ void AddNetwork(CLI::App* c, NetworkOptions& o) {
 
 void AddServe(CLI::App& app, ServeOptions& o) {
   auto* c = app.add_subcommand("serve", "Run a scene with every sensor streamed over TCP (docs/protocol.md)");
-  c->add_option("scene", o.run.scene, "Scene file (docs/scene-format.md)")->required();
-  AddOverrides(c, o.run.overrides);
-  c->add_option("--out", o.run.out, "Output folder (created): the run's outputs, ports.json and serve.json")->required();
-  AddSeed(c, o.run.seed, "Override the scene's seed");
-  c->add_flag("--force", o.run.force, "Replace an earlier run's outputs in a non-empty --out (removes only what marssim writes)");
+  AddSceneRun(c, o.run, "Output folder (created): the run's outputs, ports.json and serve.json");
   AddNetwork(c, o.network);
   auto* lockstep = c->add_flag("--lockstep", o.lockstep, "Advance only when a controller sends 'step N' on the control port");
   c->add_flag("--realtime", "Pace the run by the wall clock (the default)")->excludes(lockstep);
@@ -59,7 +55,7 @@ void AddBridge(CLI::App& app, BridgeOptions& o) {
   AddOverrides(c, o.overrides);
   c->add_option("--vehicle", o.vehicle, "The scene's vehicle the streams come from")->required();
   c->add_option("--out", o.out, "Output folder (created): record, estimate, cloud, map and bridge.json")->required();
-  c->add_flag("--force", o.force, "Replace an earlier run's outputs in a non-empty --out (removes only what marssim writes)");
+  AddForce(c, o.force);
   auto* ports = c->add_option("--ports-json", o.ports_json, "Take the vehicle's streams from marssim serve's or replay's port map");
   c->add_option("--stream", o.streams, "HOST:PORT of one of the rover's links (repeatable)")->excludes(ports);
   c->add_option("--scip", o.scip, "LASER=HOST:PORT: that laser's scans read from a UTM-30LX over SCIP 2.0 (repeatable)")

@@ -60,6 +60,20 @@ inline CLI::Option* AddOverrides(CLI::App* app, std::vector<marssim::core::YamlO
       ->allow_extra_args(false);
 }
 
+/// --force, of every command that writes a run folder (outputs.hpp, PrepareRunFolder).
+inline void AddForce(CLI::App* app, bool& force) {
+  app->add_flag("--force", force, "Replace an earlier run's outputs in a non-empty --out (removes only what marssim writes)");
+}
+
+/// The scene, --set, --out, --seed and --force of a command that runs a scene (run, serve).
+inline void AddSceneRun(CLI::App* app, RunCommandOptions& o, const std::string& out_help) {
+  app->add_option("scene", o.scene, "Scene file (docs/scene-format.md)")->required();
+  AddOverrides(app, o.overrides);
+  app->add_option("--out", o.out, out_help)->required();
+  AddSeed(app, o.seed, "Override the scene's seed");
+  AddForce(app, o.force);
+}
+
 /// `marssim serve`, `marssim replay` and `marssim bridge` (cli_network.cpp).
 void AddServe(CLI::App& app, ServeOptions& options);
 void AddReplay(CLI::App& app, ReplayOptions& options);

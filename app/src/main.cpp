@@ -87,12 +87,8 @@ void AddBaro(CLI::App& app, Cli& cli) {
 
 void AddRun(CLI::App& app, Cli& cli) {
   auto* c = app.add_subcommand("run", "Run a scene headless and write its outputs (docs/outputs.md)");
-  c->add_option("scene", cli.run.scene, "Scene file (docs/scene-format.md)")->required();
-  AddOverrides(c, cli.run.overrides);
-  c->add_option("--out", cli.run.out, "Output folder (created)")->required();
-  AddSeed(c, cli.run.seed, "Override the scene's seed");
+  AddSceneRun(c, cli.run, "Output folder (created)");
   c->add_flag("!--no-progress", cli.run.progress, "No progress line on the terminal");
-  c->add_flag("--force", cli.run.force, "Replace an earlier run's outputs in a non-empty --out (removes only what marssim writes)");
   c->callback([&] { RunCommand(cli.run); });
 }
 
@@ -100,7 +96,7 @@ void AddNavigate(CLI::App& app, Cli& cli) {
   auto* c = app.add_subcommand("navigate", "Run a vehicle's on-board stack again on its message record (docs/outputs.md)");
   c->add_option("record", cli.navigate.record, "A run's records/<vehicle>.msgs")->required();
   c->add_option("--out", cli.navigate.out, "Output folder (created)")->required();
-  c->add_flag("--force", cli.navigate.force, "Replace an earlier run's outputs in a non-empty --out (removes only what marssim writes)");
+  AddForce(c, cli.navigate.force);
   c->callback([&] { NavigateCommand(cli.navigate); });
 }
 

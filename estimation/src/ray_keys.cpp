@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdlib>
 #include <limits>
 
 #include "marssim/estimation/occupancy_mapper.hpp"
@@ -25,6 +26,39 @@ inline std::uint64_t Spread16(unsigned k) {
   return kSpread[k & 0xff] | (static_cast<std::uint64_t>(kSpread[(k >> 8) & 0xff]) << 24);
 }
 
+constexpr std::uint64_t kAxisBits = 0x249249249249ull;  // the Morton bits of axis 0
+
+/// One voxel along axis a, in the sign of `step`, applied to a Morton code:
+/// the axis's bits are a dilated integer, so the carry (or borrow) is made to
+/// run through the other axes' bits by filling them with ones (or zeros).
+struct AxisMove {
+  std::uint64_t mask = 0, fill = 0, delta = 0;
+  AxisMove(int a, int step) : mask(kAxisBits << a) {
+    fill = step > 0 ? ~mask : 0;
+    delta = step > 0 ? (1ull << a) : ~(1ull << a) + 1;  // +1 or −1 in the axis's lowest bit
+  }
+  std::uint64_t operator()(std::uint64_t code) const {
+    return (code & ~mask) | ((((code & mask) | fill) + delta) & mask);
+  }
+};
+
+/// Amanatides & Woo's t_max per axis, advanced one voxel at a time along the
+/// axis of the least (ties to the later axis), with OctoMap's own arithmetic.
+class Walk {
+ public:
+  Walk(const double t_max[3], const double t_delta[3])
+      : t_{t_max[0], t_max[1], t_max[2]}, d_{t_delta[0], t_delta[1], t_delta[2]} {}
+  int Advance() {
+    const int axis = t_[0] < t_[1] ? (t_[0] < t_[2] ? 0 : 2) : (t_[1] < t_[2] ? 1 : 2);
+    t_[axis] += d_[axis];
+    return axis;
+  }
+  bool Beyond(double length) const { return std::min(std::min(t_[0], t_[1]), t_[2]) > length; }
+
+ private:
+  double t_[3], d_[3];
+};
+
 /// One beam's free voxels (computeRayKeys), Morton-coded, into `ray`.
 /// Returns false where OctoMap's would (an end outside the tree).
 bool RayVoxels(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::point3d& end,
@@ -33,11 +67,8 @@ bool RayVoxels(const octomap::OcTree& tree, const octomap::point3d& origin, cons
   octomap::OcTreeKey key_origin, key_end;
   if (!tree.coordToKeyChecked(origin, key_origin) || !tree.coordToKeyChecked(end, key_end)) return false;
   if (key_origin == key_end) return true;
-  unsigned key[3] = {key_origin[0], key_origin[1], key_origin[2]};
-  const unsigned goal[3] = {key_end[0], key_end[1], key_end[2]};
-  // The Morton code kept per axis, so that a step re-spreads one key only.
-  std::uint64_t spread[3] = {Spread16(key[0]), Spread16(key[1]) << 1, Spread16(key[2]) << 2};
-  ray->push_back(spread[0] | spread[1] | spread[2]);
+  std::uint64_t code = Spread16(key_origin[0]) | (Spread16(key_origin[1]) << 1) | (Spread16(key_origin[2]) << 2);
+  const std::uint64_t goal = Spread16(key_end[0]) | (Spread16(key_end[1]) << 1) | (Spread16(key_end[2]) << 2);
   octomap::point3d direction = end - origin;
   const float length = static_cast<float>(direction.norm());
   direction /= length;
@@ -47,7 +78,7 @@ bool RayVoxels(const octomap::OcTree& tree, const octomap::point3d& origin, cons
   for (int i = 0; i < 3; ++i) {
     step[i] = direction(i) > 0.0 ? 1 : (direction(i) < 0.0 ? -1 : 0);
     if (step[i] != 0) {
-      double border = tree.keyToCoord(static_cast<octomap::key_type>(key[i]));
+      double border = tree.keyToCoord(key_origin[i]);
       border += static_cast<float>(step[i] * resolution * 0.5);
       t_max[i] = (border - origin(i)) / direction(i);
       t_delta[i] = resolution / std::fabs(direction(i));
@@ -55,19 +86,32 @@ bool RayVoxels(const octomap::OcTree& tree, const octomap::point3d& origin, cons
       t_max[i] = t_delta[i] = std::numeric_limits<double>::max();
     }
   }
+  // The walk is OctoMap's, step for step: the axis of the least t_max (ties
+  // to the later axis), until the end voxel or past the beam's length (which
+  // rounding can cause; OctoMap stops there too). Every voxel but the last is
+  // free. Room for one step per key difference on each axis, plus the origin.
+  std::size_t size = 1 + std::abs(key_end[0] - key_origin[0]) + std::abs(key_end[1] - key_origin[1]) +
+                     std::abs(key_end[2] - key_origin[2]);
+  ray->resize(size);
+  std::uint64_t* out = ray->data();
+  *out++ = code;
+  Walk walk(t_max, t_delta);
+  const AxisMove move0(0, step[0]), move1(1, step[1]), move2(2, step[2]);
+  const double length_d = length;
   for (;;) {
-    // OctoMap's choice of axis (ties go to the later axis), written without branches.
-    const bool first_01 = t_max[0] < t_max[1];
-    const double low_01 = first_01 ? t_max[0] : t_max[1];
-    const int dim = low_01 < t_max[2] ? (first_01 ? 0 : 1) : 2;
-    key[dim] = static_cast<std::uint16_t>(key[dim] + step[dim]);
-    t_max[dim] += t_delta[dim];
-    if (key[0] == goal[0] && key[1] == goal[1] && key[2] == goal[2]) return true;
-    // Past the beam's length without meeting the end voxel: rounding; stop (as OctoMap does).
-    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) return true;
-    spread[dim] = Spread16(key[dim]) << dim;
-    ray->push_back(spread[0] | spread[1] | spread[2]);
+    const int axis = walk.Advance();
+    code = axis == 2 ? move2(code) : (axis == 0 ? move0(code) : move1(code));
+    if (code == goal) break;
+    if (walk.Beyond(length_d)) break;
+    if (out == ray->data() + size) {  // rounding carried a key past the end's: room for more
+      size *= 2;
+      ray->resize(size);
+      out = ray->data() + size / 2;
+    }
+    *out++ = code;
   }
+  ray->resize(static_cast<std::size_t>(out - ray->data()));
+  return true;
 }
 
 /// LSD radix sort with kBits-bit digits, skipping the digits every code shares.

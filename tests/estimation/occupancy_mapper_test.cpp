@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -99,6 +100,46 @@ TEST(OccupancyMapper, IdenticalToPlainInsertPointCloud) {
   }
   EXPECT_GT(plain.size(), 10000u);
   EXPECT_EQ(fast.tiles().size(), 1u);
+}
+
+/// A direction whose axes are each zero, ±1 or random: axis-aligned beams,
+/// exact diagonals (every step a tie) and general ones.
+Eigen::Vector3d AwkwardDirection(core::RandomStream& rng) {
+  Eigen::Vector3d d;
+  for (int a = 0; a < 3; ++a) {
+    const double pick = rng.Uniform();
+    d[a] = pick < 0.2 ? 0.0 : (pick < 0.5 ? (rng.Uniform() < 0.5 ? -1.0 : 1.0) : rng.Uniform(-1.0, 1.0));
+  }
+  return d.norm() < 1e-6 ? Eigen::Vector3d::UnitX() : d.normalized();
+}
+
+TEST(OccupancyMapper, EachBeamCarvesTheVoxelsOctomapsRayKeysGive) {
+  OccupancyMapConfig config;
+  config.max_range_m = 40.0;
+  const OccupancyMapper mapper(config);
+  const octomap::OcTree keyer(config.resolution_m);
+  core::RandomStream rng(23);
+  for (int i = 0; i < 20000; ++i) {
+    // Origins at voxel corners, centres and anywhere.
+    Eigen::Vector3d origin(rng.Uniform(-3, 3), rng.Uniform(-3, 3), rng.Uniform(-3, 3));
+    if (i % 3 == 0) origin = (origin / config.resolution_m).array().round() * config.resolution_m;
+    if (i % 3 == 1) origin = ((origin / config.resolution_m).array().floor() + 0.5) * config.resolution_m;
+    const Eigen::Vector3d end = origin + rng.Uniform(0.01, 35.0) * AwkwardDirection(rng);
+    const Eigen::Vector3f o = origin.cast<float>(), e = end.cast<float>();
+    octomap::KeyRay ray;
+    ASSERT_TRUE(keyer.computeRayKeys(octomap::point3d(o.x(), o.y(), o.z()), octomap::point3d(e.x(), e.y(), e.z()), ray));
+    const octomap::OcTreeKey k_end = keyer.coordToKey(octomap::point3d(e.x(), e.y(), e.z()));
+    std::vector<std::uint64_t> expected;
+    for (const octomap::OcTreeKey& k : ray) {
+      if (!(k == k_end)) expected.push_back(MortonCode(k[0], k[1], k[2]) << 1);
+    }
+    expected.push_back((MortonCode(k_end[0], k_end[1], k_end[2]) << 1) | 1u);
+    std::sort(expected.begin(), expected.end());
+    expected.erase(std::unique(expected.begin(), expected.end()), expected.end());
+    const ScanUpdate update = mapper.ComputeUpdate(origin, {end}, false);
+    ASSERT_EQ(update.tiles.size(), 1u);
+    ASSERT_EQ(update.tiles[0].codes, expected) << "beam " << i << " from " << origin.transpose() << " to " << end.transpose();
+  }
 }
 
 TEST(OccupancyMapper, SameTreeSerialAndParallelAndSharedUpdate) {

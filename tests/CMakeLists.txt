@@ -123,7 +123,7 @@ foreach(t scene_config runner evaluation outputs cli bad_input_catalogue render_
   marssim_test(app_${t}_test SOURCES app/${t}_test.cpp LIBS marssim::app)
 endforeach()
 # Units private to the runner (app/src), tested through their own headers.
-foreach(t inertial_sensors inertial_navigation truth_streams true_times navigation_evaluation onboard_navigation link_merge scip_stamps sweep_plan process_pool aggregate slurm_sweep svg_plot report)
+foreach(t inertial_sensors inertial_navigation truth_streams true_times navigation_evaluation navigation_consistency onboard_navigation link_merge scip_stamps sweep_plan process_pool aggregate slurm_sweep svg_plot report)
   marssim_test(app_${t}_test SOURCES app/${t}_test.cpp LIBS marssim::app)
   target_include_directories(app_${t}_test PRIVATE ${PROJECT_SOURCE_DIR}/app/src)
 endforeach()

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "marssim/core/atomic_file.hpp"
+#include "navigation_consistency.hpp"
 
 namespace marssim::app {
 namespace {
@@ -135,9 +136,14 @@ Aggregate ComputeAggregate(const fs::path& dir, const SweepPlan& plan) {
       }
       if (!values.empty()) stats[k] = Statistics(values);
     }
-    for (const RunRow& r : rows) runs += r.run->variant == v ? 1 : 0;
+    std::vector<fs::path> run_dirs;
+    for (const RunRow& r : rows) {
+      if (r.run->variant == v) run_dirs.push_back(dir / r.run->name);
+    }
+    runs = run_dirs.size();
     variant["runs"] = runs;
     variant["figures"] = stats;
+    if (Json consistency = AverageNees(run_dirs); !consistency.empty()) variant["navigation_consistency"] = consistency;
     for (const char* statistic : {"mean", "std", "min", "max"}) {
       csv += std::string(statistic) + ",," + std::to_string(v);
       for (const std::string& k : keys) csv += "," + (stats.contains(k) ? CsvField(stats[k][statistic]) : std::string());

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "marssim/core/rotation.hpp"
 
@@ -33,13 +34,16 @@ void NavigationEvaluator::AddEstimate(const ScoredEstimate& estimate) {
   ScoreReady();
 }
 
-void NavigationEvaluator::NeesSum::Add(const Eigen::Vector3d& e, const Eigen::Matrix3d& P) {
+double NavigationEvaluator::NeesSum::Add(const Eigen::Vector3d& e, const Eigen::Matrix3d& P) {
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(P);
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.vectorD().array() > 0.0).all()) return;
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.vectorD().array() > 0.0).all()) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
   const double nees = e.dot(ldlt.solve(e));
   sum += nees;
   ++epochs;
   if (nees >= kNeesLow && nees <= kNeesHigh) ++in_band;
+  return nees;
 }
 
 Nees NavigationEvaluator::NeesSum::Mean() const {
@@ -76,9 +80,10 @@ void NavigationEvaluator::Score(const ScoredEstimate& e) {
   ++epochs_;
   const Eigen::Vector3d e_B = angle * error.axis();
   ScorePath(X_true, e.X_NB, e_B);
-  position_nees_.Add(dp, e.P.topLeftCorner<3, 3>());
-  velocity_nees_.Add(e.v_NB_N - v_true, e.P.block<3, 3>(3, 3));
-  attitude_nees_.Add(e_B, e.P.bottomRightCorner<3, 3>());
+  const Eigen::Vector3d nees(position_nees_.Add(dp, e.P.topLeftCorner<3, 3>()),
+                             velocity_nees_.Add(e.v_NB_N - v_true, e.P.block<3, 3>(3, 3)),
+                             attitude_nees_.Add(e_B, e.P.bottomRightCorner<3, 3>()));
+  if (epoch_sink_) epoch_sink_(e.t, nees);
 }
 
 void NavigationEvaluator::ScorePath(const Eigen::Isometry3d& X_true, const Eigen::Isometry3d& X_estimate,

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <deque>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -65,13 +66,19 @@ class NavigationEvaluator {
   void Finish();
   /// `distance_m`: the distance the vehicle travelled.
   NavigationFigures Figures(double distance_m) const;
+  /// Called at each scored epoch with its true time and its position, velocity
+  /// and attitude NEES (NaN where the covariance is not positive definite):
+  /// what `marssim sweep` averages across seeds (estimates/<v>_nees.csv).
+  using EpochSink = std::function<void(core::Time, const Eigen::Vector3d&)>;
+  void SetEpochSink(EpochSink sink) { epoch_sink_ = std::move(sink); }
 
  private:
   /// A NEES summed over the epochs where its covariance is positive definite.
   struct NeesSum {
     double sum = 0.0;
     std::size_t epochs = 0, in_band = 0;
-    void Add(const Eigen::Vector3d& e, const Eigen::Matrix3d& P);
+    /// The epoch's NEES, or NaN (and not counted) where P is not positive definite.
+    double Add(const Eigen::Vector3d& e, const Eigen::Matrix3d& P);
     Nees Mean() const;
   };
   /// Roll and pitch errors summed over a metre of path.
@@ -99,6 +106,7 @@ class NavigationEvaluator {
   std::size_t epochs_ = 0;
   double position_sq_ = 0.0, vertical_sq_ = 0.0, attitude_sq_ = 0.0;
   NeesSum position_nees_, velocity_nees_, attitude_nees_;
+  EpochSink epoch_sink_;
   Eigen::Vector3d last_error_N_ = Eigen::Vector3d::Zero();
   double last_horizontal_sigma_ = 0.0;
   double path_m_ = 0.0;  // along the true positions scored

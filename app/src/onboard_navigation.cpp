@@ -88,6 +88,16 @@ OnboardNavigation::OnboardNavigation(const World& w, std::size_t v, const std::s
                  "t_true_s,stamp_s,x_m,y_m,z_m,v_north_mps,v_east_mps,v_down_mps,roll_deg,pitch_deg,yaw_deg,"
                  "sigma_north_m,sigma_east_m,sigma_down_m,sigma_v_north_mps,sigma_v_east_mps,sigma_v_down_mps,"
                  "sigma_tilt_x_deg,sigma_tilt_y_deg,sigma_tilt_z_deg,aligned\n");
+    // The evaluator's, per epoch, when there is truth to score against: what
+    // a sweep averages across its seeds (docs/outputs.md).
+    nees_path_ = out + "/estimates/" + name + "_nees.csv";
+    evaluator_.SetEpochSink([this](core::Time t, const Eigen::Vector3d& n) {
+      if (!nees_) {
+        nees_ = CreateOutputFile(nees_path_);
+        std::fprintf(nees_.get(), "t_true_s,position_nees,velocity_nees,attitude_nees\n");
+      }
+      std::fprintf(nees_.get(), "%.9f,%.6g,%.6g,%.6g\n", core::ToSeconds(t), n.x(), n.y(), n.z());
+    });
   }
   const estimation::StackConfig config = StackConfigFor(w, v);
   start_X_NB_ = Eigen::Isometry3d::Identity();
@@ -151,6 +161,7 @@ void OnboardNavigation::OnSolution(const estimation::NavigationSolution& s) {
 void OnboardNavigation::Close() {
   if (tum_) tum_->Close();
   CloseOutputFile(csv_, csv_path_);
+  CloseOutputFile(nees_, nees_path_);
 }
 
 }  // namespace marssim::app

@@ -64,8 +64,8 @@ class OnboardNavigation {
   Eigen::Matrix3d C_BU_;  // the IMU's mount
   std::optional<estimation::NavigationSolution> latest_;
   std::optional<TumWriter> tum_;
-  std::string csv_path_;
-  OutputFile csv_{nullptr, &std::fclose};
+  std::string csv_path_, nees_path_;
+  OutputFile csv_{nullptr, &std::fclose}, nees_{nullptr, &std::fclose};
   NavigationEvaluator evaluator_;
   std::vector<estimation::PlacedScan> placed_;
   std::unique_ptr<estimation::OnboardStack> stack_;

@@ -295,8 +295,8 @@ void Simulation::State::Write() {
   for (auto& n : navigation) {
     if (!n) continue;
     n->FinishScans();
+    n->evaluator().Finish();  // scores the last epochs into the files Close ends
     n->Close();
-    n->evaluator().Finish();
   }
   CollectPlacedScans();
   scans->Map(timer, true);

@@ -99,15 +99,15 @@ void NavigationFilter::Propagate(const ImuIncrement& raw) {
   // errors through L = ∂ξ̇/∂(n_g, n_a): ψ̇ = −C·n_g, ξ̇_v = −[v̂×]·C·n_g − C·n_a,
   // ξ̇_p = −[p̂×]·C·n_g (isotropic noise, so C·Q·Cᵀ = Q).
   const double vrw = imu_.accel_noise_density, arw = imu_.gyro_noise_density;
-  const double bg = imu_.gyro_bias_instability, ba = imu_.accel_bias_instability, T = imu_.bias_wander_time_s;
+  const double bg = imu_.gyro_bias_instability, ba = imu_.accel_bias_instability;
   Eigen::Matrix<double, kStates, 3> L_g = Eigen::Matrix<double, kStates, 3>::Zero();
   L_g.block<3, 3>(kPosition, 0) = -Pp;
   L_g.block<3, 3>(kVelocity, 0) = -V;
   L_g.block<3, 3>(kAttitude, 0) = -Block3::Identity();
   StateVector q = StateVector::Zero();
   q.segment<3>(kVelocity).setConstant(vrw * vrw);
-  q.segment<3>(kGyroBias).setConstant(2.0 * bg * bg / T);
-  q.segment<3>(kAccelBias).setConstant(2.0 * ba * ba / T);
+  q.segment<3>(kGyroBias).setConstant(2.0 * bg * bg / imu_.gyro_bias_wander_time_s);
+  q.segment<3>(kAccelBias).setConstant(2.0 * ba * ba / imu_.accel_bias_wander_time_s);
   q(kBaroBias) = baro_bias_walk_ * baro_bias_walk_;
   const Covariance Q = Covariance(q.asDiagonal()) + (arw * arw) * L_g * L_g.transpose();
   // Trapezoidal discretisation of the process noise (Groves eq. 3.46 to first order in Φ).

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <string>
 
 #include "marssim/app/runner.hpp"
@@ -64,31 +65,41 @@ vehicles:
 // the whole accelerometer bias in the specific force let roll and bias feed each
 // other until the estimate turned over (tens of metres and degrees off).
 // Guided by its estimate, the rover holds what it believes on the drive's line
-// (north 30 m), so its truth is off that line by its estimate's error; a pilot
-// that followed truth would leave the estimate off the line instead.
+// (north 30 m), so its truth ends off that line by its estimate's error; the
+// same seed guided by truth holds the truth on the line and drives another path.
 TEST(OnboardNavigation, AnAdis16488OnTheDriveSceneCarriesItsTiltAndIsSteeredByIt) {
   SceneConfig scene = LoadScene(marssim::testing::SourceDir() + "/scenes/ugv_navigation_drive.yaml");
   ASSERT_EQ(scene.vehicles[0].navigation->guidance, Guidance::kEstimate);
-  double largest_truth_off_line = 0.0;
+  double largest_path_difference = 0.0;
   for (const std::uint64_t seed : {201u, 202u, 203u}) {
-    marssim::testing::TempDir dir;
     scene.seed = seed;
-    const World world = BuildWorld(scene);
-    Simulation(world, dir / "run", false).WriteOutputs();
-    const auto summary = nlohmann::json::parse(marssim::testing::ReadFile(dir / "run/summary.json"));
-    const auto& nav = summary["vehicles"][0]["navigation"];
-    std::printf("seed %llu: %s\n", static_cast<unsigned long long>(seed), nav.dump().c_str());
-    EXPECT_LT(nav["final_error_percent_of_distance"].get<double>(), 5.0) << seed;
-    EXPECT_LT(nav["attitude_rms_deg"].get<double>(), 8.0) << seed;
-    const double truth_north = marssim::testing::LastTumLine(dir / "run/trajectories/ugv_truth.tum")[2];
-    const double estimate_north = marssim::testing::LastTumLine(dir / "run/trajectories/ugv_estimate.tum")[2];
-    std::printf("  north at the end: truth %.3f m, estimate %.3f m\n", truth_north, estimate_north);
-    EXPECT_NEAR(estimate_north, 30.0, 0.05) << seed;  // the pilot's tracking of what it follows
-    largest_truth_off_line = std::max(largest_truth_off_line, std::abs(truth_north - 30.0));
+    std::map<Guidance, std::pair<double, double>> north_at_end;  // truth, estimate
+    for (const Guidance guidance : {Guidance::kEstimate, Guidance::kTruth}) {
+      marssim::testing::TempDir dir;
+      scene.vehicles[0].navigation->guidance = guidance;
+      const World world = BuildWorld(scene);
+      Simulation(world, dir / "run", false).WriteOutputs();
+      const auto summary = nlohmann::json::parse(marssim::testing::ReadFile(dir / "run/summary.json"));
+      const auto& nav = summary["vehicles"][0]["navigation"];
+      EXPECT_LT(nav["final_error_percent_of_distance"].get<double>(), 5.0) << seed;
+      EXPECT_LT(nav["attitude_rms_deg"].get<double>(), 8.0) << seed;
+      north_at_end[guidance] = {marssim::testing::LastTumLine(dir / "run/trajectories/ugv_truth.tum")[2],
+                                marssim::testing::LastTumLine(dir / "run/trajectories/ugv_estimate.tum")[2]};
+      if (guidance == Guidance::kEstimate) std::printf("seed %llu: %s\n", static_cast<unsigned long long>(seed), nav.dump().c_str());
+      // The evaluator's NEES of every scored epoch, for a sweep's average over seeds.
+      const std::string nees = marssim::testing::ReadFile(dir / "run/estimates/ugv_nees.csv");
+      EXPECT_EQ(static_cast<std::size_t>(std::count(nees.begin(), nees.end(), '\n')), nav["epochs"].get<std::size_t>() + 1);
+    }
+    const auto [truth_e, estimate_e] = north_at_end[Guidance::kEstimate];
+    const auto [truth_t, estimate_t] = north_at_end[Guidance::kTruth];
+    std::printf("  north at the end, guided by the estimate: truth %.4f m, estimate %.4f m; by truth: %.4f m, %.4f m\n",
+                truth_e, estimate_e, truth_t, estimate_t);
+    EXPECT_NEAR(estimate_e, 30.0, 0.05) << seed;  // the pilot's tracking of what it follows
+    EXPECT_NEAR(truth_t, 30.0, 0.05) << seed;
+    largest_path_difference = std::max(largest_path_difference, std::abs(truth_e - truth_t));
   }
-  // Truth leaves the line by the estimate's lateral error, which a pilot that
-  // followed truth would keep within the tracking above.
-  EXPECT_GT(largest_truth_off_line, 0.1);
+  // The run is deterministic: had the pilot not read the estimate, both would end at the same place.
+  EXPECT_GT(largest_path_difference, 1e-3);
 }
 
 }  // namespace marssim::app

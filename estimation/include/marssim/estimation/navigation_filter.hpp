@@ -14,10 +14,18 @@ struct ImuNoiseFigures {
   double accel_bias_instability = 0.0;   // [m/s²]
   double gyro_turn_on_bias = 0.0;        // bias repeatability, 1σ [rad/s]
   double accel_turn_on_bias = 0.0;       // [m/s²]
-  /// The in-run bias is carried as a random walk that spreads by the bias
-  /// instability over this time: power spectral density 2·B²/T (a designer's
-  /// choice that covers a Gauss–Markov bias of correlation time T, Groves §14.2.6).
-  double bias_wander_time_s = 100.0;
+  /// Each in-run bias is carried as a random walk that spreads by the bias
+  /// instability B over the time T: power spectral density 2·B²/T, whose Allan
+  /// deviation is B·√(2τ/3T) (a designer's choice that covers a Gauss–Markov
+  /// bias of correlation time T, Groves §14.2.6). The gyro's 100 s reaches B at
+  /// τ = 150 s, where an ADIS16488's gyro Allan curve sits at its minimum. Its
+  /// accelerometer curve does not stay at its minimum: `marssim imu static
+  /// --seconds 20000 --rate 20` then `marssim imu allan` gives 0.1 mg at
+  /// τ = 0.5 s but 0.24 mg at 10 s and 0.25–0.32 mg from 30 to 1000 s, wander
+  /// that the zero-velocity and non-holonomic aids must follow. 2.5 s puts the
+  /// walk at that curve's 0.28 mg at τ = 30 s.
+  double gyro_bias_wander_time_s = 100.0;
+  double accel_bias_wander_time_s = 2.5;
 };
 
 /// The error state of a loosely coupled INS/aiding filter (Groves 2013, §14.2

@@ -1,0 +1,135 @@
+#include "navigation_consistency.hpp"
+
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <string>
+
+namespace marssim::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The regularised lower incomplete gamma function P(a, x): its power series
+/// for x < a + 1, else 1 − Q(a, x) from Q's continued fraction evaluated by
+/// Lentz's method (Abramowitz & Stegun 6.5.29 and 6.5.31).
+double LowerGammaRegularised(double a, double x) {
+  if (x <= 0.0) return 0.0;
+  const double log_prefix = -x + a * std::log(x) - std::lgamma(a);
+  constexpr double kTiny = 1e-300, kEpsilon = 1e-15;
+  if (x < a + 1.0) {
+    double term = 1.0 / a, sum = term;
+    for (int n = 1; n < 100000 && term > sum * kEpsilon; ++n) {
+      term *= x / (a + n);
+      sum += term;
+    }
+    return std::exp(log_prefix) * sum;
+  }
+  double b = x + 1.0 - a, c = 1.0 / kTiny, d = 1.0 / b, h = d;
+  for (int i = 1; i < 100000; ++i) {
+    const double an = -i * (i - a);
+    b += 2.0;
+    d = an * d + b;
+    c = b + an / c;
+    d = 1.0 / (std::abs(d) < kTiny ? kTiny : d);
+    c = std::abs(c) < kTiny ? kTiny : c;
+    const double delta = d * c;
+    h *= delta;
+    if (std::abs(delta - 1.0) < kEpsilon) break;
+  }
+  return 1.0 - std::exp(log_prefix) * h;
+}
+
+/// One run's NEES file: its epochs' true times (as written) and NEES rows.
+struct NeesFile {
+  std::vector<std::string> times;
+  std::vector<std::array<double, 3>> nees;
+};
+
+bool ReadNees(const fs::path& path, NeesFile* f) {
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line)) return false;  // the header
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string field;
+    std::getline(row, field, ',');
+    f->times.push_back(field);
+    std::array<double, 3> n{};
+    for (double& x : n) {
+      std::getline(row, field, ',');
+      x = field == "nan" || field == "-nan" ? std::numeric_limits<double>::quiet_NaN() : std::stod(field);
+    }
+    f->nees.push_back(n);
+  }
+  return true;
+}
+
+nlohmann::ordered_json Consistency(const std::vector<NeesFile>& files) {
+  const double n = static_cast<double>(files.size());
+  const double low = ChiSquareQuantile(0.025, 3.0 * n) / n, high = ChiSquareQuantile(0.975, 3.0 * n) / n;
+  nlohmann::ordered_json j;
+  j["runs"] = files.size();
+  j["epochs"] = files.front().nees.size();
+  j["band"] = {low, high};
+  const char* names[] = {"position", "velocity", "attitude"};
+  for (int q = 0; q < 3; ++q) {
+    double sum = 0.0;
+    std::size_t epochs = 0, inside = 0;
+    for (std::size_t e = 0; e < files.front().nees.size(); ++e) {
+      double average = 0.0;
+      for (const NeesFile& f : files) average += f.nees[e][q] / n;
+      if (std::isnan(average)) continue;
+      sum += average;
+      ++epochs;
+      if (average >= low && average <= high) ++inside;
+    }
+    j[names[q]] = {{"anees_mean", epochs ? sum / epochs : 0.0}, {"in_band", epochs ? double(inside) / epochs : 0.0},
+                   {"epochs", epochs}};
+  }
+  return j;
+}
+
+}  // namespace
+
+double ChiSquareQuantile(double p, double k) {
+  // P(χ²_k ≤ x) = P(k/2, x/2), increasing in x: bisection.
+  double lo = 0.0, hi = k + 10.0 * std::sqrt(2.0 * k) + 10.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (LowerGammaRegularised(0.5 * k, 0.5 * mid) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+nlohmann::ordered_json AverageNees(const std::vector<fs::path>& run_dirs) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  if (run_dirs.empty() || !fs::is_directory(run_dirs.front() / "estimates")) return out;
+  std::map<std::string, fs::path> vehicles;  // sorted: the output does not depend on the directory order
+  for (const auto& entry : fs::directory_iterator(run_dirs.front() / "estimates")) {
+    const std::string file = entry.path().filename().string();
+    const std::string suffix = "_nees.csv";
+    if (file.size() > suffix.size() && file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      vehicles[file.substr(0, file.size() - suffix.size())] = entry.path().filename();
+    }
+  }
+  for (const auto& [vehicle, file] : vehicles) {
+    std::vector<NeesFile> files(run_dirs.size());
+    bool same = true;
+    for (std::size_t r = 0; r < run_dirs.size() && same; ++r) {
+      same = ReadNees(run_dirs[r] / "estimates" / file, &files[r]) && files[r].times == files.front().times &&
+             !files[r].times.empty();
+    }
+    if (!same) {
+      out[vehicle] = {{"note", "left out: the runs' estimates/" + file.string() + " differ in their epochs or are missing"}};
+      continue;
+    }
+    out[vehicle] = Consistency(files);
+  }
+  return out;
+}
+
+}  // namespace marssim::app

@@ -2,10 +2,10 @@
 
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <map>
-#include <sstream>
 #include <string>
 
 namespace marssim::app {
@@ -49,20 +49,26 @@ struct NeesFile {
   std::vector<std::array<double, 3>> nees;
 };
 
+/// False when the file is missing or a row is not a time and three numbers
+/// (strtod reads the "nan" the evaluator writes where a NEES is undefined).
 bool ReadNees(const fs::path& path, NeesFile* f) {
   std::ifstream in(path);
   std::string line;
   if (!std::getline(in, line)) return false;  // the header
   while (std::getline(in, line)) {
-    std::istringstream row(line);
-    std::string field;
-    std::getline(row, field, ',');
-    f->times.push_back(field);
+    const std::size_t comma = line.find(',');
+    if (comma == std::string::npos) return false;
+    f->times.push_back(line.substr(0, comma));
+    const char* p = line.c_str() + comma;
     std::array<double, 3> n{};
     for (double& x : n) {
-      std::getline(row, field, ',');
-      x = field == "nan" || field == "-nan" ? std::numeric_limits<double>::quiet_NaN() : std::stod(field);
+      if (*p != ',') return false;
+      char* end = nullptr;
+      x = std::strtod(p + 1, &end);
+      if (end == p + 1) return false;
+      p = end;
     }
+    if (*p != '\0') return false;
     f->nees.push_back(n);
   }
   return true;

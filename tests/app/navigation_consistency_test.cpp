@@ -80,6 +80,10 @@ TEST(AverageNees, UndefinedEpochsAreLeftOutAndMismatchedRunsNoted) {
   j = AverageNees(runs);
   EXPECT_TRUE(j["v"].contains("note")) << j.dump();
   EXPECT_TRUE(AverageNees({fs::path(tmp.path()) / "nowhere"}).empty());
+  // A damaged row leaves the vehicle out rather than stopping the aggregate.
+  const fs::path damaged = NeesRun(fs::path(tmp.path()), 3, 10, [](int, int) { return 3.0; });
+  WriteFile((damaged / "estimates" / "v_nees.csv").string(), "t_true_s,position_nees,velocity_nees,attitude_nees\n0.1,3,x,3\n");
+  EXPECT_TRUE(AverageNees({damaged, runs[0]})["v"].contains("note"));
 }
 
 }  // namespace

@@ -10,27 +10,12 @@
 namespace marssim::estimation {
 namespace {
 
-/// x's 8 bits spread to every third bit.
-constexpr std::array<std::uint32_t, 256> SpreadTable() {
-  std::array<std::uint32_t, 256> t{};
-  for (std::uint32_t v = 0; v < 256; ++v) {
-    std::uint32_t s = 0;
-    for (int b = 0; b < 8; ++b) s |= ((v >> b) & 1u) << (3 * b);
-    t[v] = s;
-  }
-  return t;
-}
-constexpr std::array<std::uint32_t, 256> kSpread = SpreadTable();
-
-inline std::uint64_t Spread16(unsigned k) {
-  return kSpread[k & 0xff] | (static_cast<std::uint64_t>(kSpread[(k >> 8) & 0xff]) << 24);
-}
-
 constexpr std::uint64_t kAxisBits = 0x249249249249ull;  // the Morton bits of axis 0
 
 /// One voxel along axis a, in the sign of `step`, applied to a Morton code:
 /// the axis's bits are a dilated integer, so the carry (or borrow) is made to
 /// run through the other axes' bits by filling them with ones (or zeros).
+/// (An axis the beam does not move along is never stepped.)
 struct AxisMove {
   std::uint64_t mask = 0, fill = 0, delta = 0;
   AxisMove(int a, int step) : mask(kAxisBits << a) {
@@ -67,8 +52,8 @@ bool RayVoxels(const octomap::OcTree& tree, const octomap::point3d& origin, cons
   octomap::OcTreeKey key_origin, key_end;
   if (!tree.coordToKeyChecked(origin, key_origin) || !tree.coordToKeyChecked(end, key_end)) return false;
   if (key_origin == key_end) return true;
-  std::uint64_t code = Spread16(key_origin[0]) | (Spread16(key_origin[1]) << 1) | (Spread16(key_origin[2]) << 2);
-  const std::uint64_t goal = Spread16(key_end[0]) | (Spread16(key_end[1]) << 1) | (Spread16(key_end[2]) << 2);
+  std::uint64_t code = MortonCode(key_origin[0], key_origin[1], key_origin[2]);
+  const std::uint64_t goal = MortonCode(key_end[0], key_end[1], key_end[2]);
   octomap::point3d direction = end - origin;
   const float length = static_cast<float>(direction.norm());
   direction /= length;

@@ -42,7 +42,7 @@ set_tests_properties(support_warning_guard_fails_on_warning PROPERTIES WILL_FAIL
 add_test(NAME support_warning_guard_passes_expected
          COMMAND support_warning_guard_test --gtest_filter=WarningGuard.ExpectedWarningPasses)
 
-foreach(t time rotation frames random yaml_reader yaml_override parallel pose_track atmosphere text_fields error atomic_file gravity)
+foreach(t time rotation frames random yaml_reader yaml_override parallel pose_track atmosphere text_fields error atomic_file gravity interval chi_square)
   marssim_test(core_${t}_test SOURCES core/${t}_test.cpp LIBS marssim::core)
 endforeach()
 marssim_test(comm_laser_scan_test SOURCES comm/laser_scan_test.cpp LIBS marssim::comm)
@@ -116,10 +116,10 @@ endforeach()
 foreach(t trajectory physics_world mission pilots fleet)
   marssim_test(vehicles_${t}_test SOURCES vehicles/${t}_test.cpp LIBS marssim::vehicles marssim::terrain)
 endforeach()
-foreach(t scan_projection scan_placer occupancy_mapper strapdown_ins navigation_filter delayed_fusion onboard_stack)
+foreach(t scan_projection scan_placer occupancy_mapper surface_map scan_registration laser_odometry strapdown_ins navigation_filter navigation_aids delayed_fusion onboard_stack)
   marssim_test(estimation_${t}_test SOURCES estimation/${t}_test.cpp LIBS marssim::estimation)
 endforeach()
-foreach(t scene_config runner evaluation outputs cli bad_input_catalogue render_cli probe terrain_info sensor_commands navigate)
+foreach(t scene_config runner evaluation outputs cli bad_input_catalogue render_cli probe terrain_info sensor_commands navigate laser_odometry_run)
   marssim_test(app_${t}_test SOURCES app/${t}_test.cpp LIBS marssim::app)
 endforeach()
 # Units private to the runner (app/src), tested through their own headers.

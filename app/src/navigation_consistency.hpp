@@ -9,9 +9,6 @@
 
 namespace marssim::app {
 
-/// The χ² distribution's quantile: the x with P(χ²_k ≤ x) = p, 0 < p < 1, k > 0.
-double ChiSquareQuantile(double p, double k);
-
 /// For each vehicle whose `estimates/<v>_nees.csv` every run in `run_dirs`
 /// holds, on the same epochs: for the position, velocity and attitude NEES, the
 /// mean over the epochs of their average over the N runs, and the fraction of

@@ -60,6 +60,7 @@ estimation::StackConfig StackConfigFor(const World& w, std::size_t v) {
   s.alignment_s = c.navigation->alignment_s;
   s.ground_vehicle = m.mission->is_ugv();
   for (const LaserInstance& l : m.lasers) s.lasers.push_back({l.mount.geometry(), l.cloud_echoes});
+  s.laser_odometry = c.navigation->laser_odometry;
   if (m.wheel_encoders) {
     s.wheels = comm::WheelOdometryGeometry{std::get<vehicles::UgvParams>(m.mission->params).wheel_radius_m,
                                            m.wheel_encoders->counts_per_revolution};
@@ -110,6 +111,26 @@ OnboardNavigation::OnboardNavigation(const World& w, std::size_t v, const std::s
   }
   stack_ = std::make_unique<estimation::OnboardStack>(
       config, [this](const estimation::NavigationSolution& s) { OnSolution(s); }, std::move(on_scan));
+  if (!out.empty() && config.laser_odometry) {
+    sweeps_path_ = out + "/estimates/" + name + "_sweeps.csv";
+    sweeps_ = CreateOutputFile(sweeps_path_);
+    std::fprintf(sweeps_.get(),
+                 "stamp_s,points,registered,partners,iterations,converged,rms_m,constrained,"
+                 "dx_m,dy_m,dz_m,droll_deg,dpitch_deg,dyaw_deg,normal_rms_1,normal_rms_2,normal_rms_3,normal_rms_4,"
+                 "normal_rms_5,normal_rms_6,travelled_m,nis,fused,status\n");
+    stack_->SetSweepSink([this](const estimation::SweepFix& fix) { WriteSweep(fix); });
+  }
+}
+
+void OnboardNavigation::WriteSweep(const estimation::SweepFix& f) {
+  const estimation::Registration& r = f.registration;
+  std::fprintf(sweeps_.get(), "%.9f,%zu,%zu,%d,%d,%d,%.6f,%d", core::ToSeconds(f.stamp), f.points, f.registered, r.partners,
+               r.iterations, r.converged ? 1 : 0, r.rms_m, r.constrained());
+  // The correction δ = [t; ω] about the sweep's centre, in N (north, east, down; about those axes).
+  for (int i = 0; i < 6; ++i) std::fprintf(sweeps_.get(), ",%.6f", i < 3 ? r.delta(i) : core::RadToDeg(r.delta(i)));
+  for (int i = 0; i < 6; ++i) std::fprintf(sweeps_.get(), ",%.4f", r.normal_rms(i));
+  std::fprintf(sweeps_.get(), ",%.6f,%.6g,%d,\"%s\"\n", f.travelled_m, f.nis, f.fused ? 1 : 0,
+               f.first ? "first" : r.Status().c_str());
 }
 
 OnboardNavigation::~OnboardNavigation() = default;
@@ -162,6 +183,7 @@ void OnboardNavigation::Close() {
   if (tum_) tum_->Close();
   CloseOutputFile(csv_, csv_path_);
   CloseOutputFile(nees_, nees_path_);
+  CloseOutputFile(sweeps_, sweeps_path_);
 }
 
 }  // namespace marssim::app

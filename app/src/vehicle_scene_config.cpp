@@ -118,6 +118,30 @@ sensors::WheelEncoderConfig LoadWheelEncoders(const YamlReader& r) {
   return c;
 }
 
+estimation::LaserOdometryConfig LoadLaserOdometry(const YamlReader& r) {
+  estimation::LaserOdometryConfig c;
+  using L = estimation::LaserOdometryConfig;
+  using M = estimation::SurfaceMapConfig;
+  using R = estimation::RegistrationConfig;
+  c.sweep_s = r.Real("sweep_s", c.sweep_s, L::kSweep);
+  c.downsample_m = r.Real("downsample_m", c.downsample_m, L::kDownsample);
+  c.map_drift_m = r.Real("map_drift_m", c.map_drift_m, L::kDrift);
+  c.map_drift_rad = r.Real("map_drift_rad", c.map_drift_rad, L::kDrift);
+  c.map_cell_m = r.Real("map_cell_m", c.map_cell_m, L::kMapCell);
+  c.gate_probability = r.Real("gate_probability", c.gate_probability, L::kGate);
+  c.map.voxel_m = r.Real("voxel_m", c.map.voxel_m, M::kVoxel);
+  c.map.max_points_per_voxel = static_cast<int>(r.Integer("max_points_per_voxel", c.map.max_points_per_voxel, static_cast<std::int64_t>(M::kMaxPoints.min), static_cast<std::int64_t>(M::kMaxPoints.max)));
+  c.map.max_distance_m = r.Real("max_distance_m", c.map.max_distance_m, M::kMaxDistance);
+  c.registration.max_iterations = static_cast<int>(r.Integer("max_iterations", c.registration.max_iterations, static_cast<std::int64_t>(R::kIterations.min), static_cast<std::int64_t>(R::kIterations.max)));
+  c.registration.kernel_m = r.Real("kernel_m", c.registration.kernel_m, R::kPositive);
+  c.registration.range_sigma_m = r.Real("range_sigma_m", c.registration.range_sigma_m, R::kPositive);
+  c.registration.min_normal_rms = r.Real("min_normal_rms", c.registration.min_normal_rms, R::kNormalRms);
+  c.registration.covariance_inflation = r.Real("covariance_inflation", c.registration.covariance_inflation, R::kInflation);
+  c.registration.plane_bias_m = r.Real("plane_bias_m", c.registration.plane_bias_m, R::kBias);
+  r.Finish();
+  return c;
+}
+
 NavigationSceneConfig LoadNavigation(const YamlReader& r, double duration_s) {
   NavigationSceneConfig c;
   c.guidance = r.Choice("guidance", "estimate", {"estimate", "truth"}) == "truth" ? Guidance::kTruth : Guidance::kEstimate;
@@ -130,6 +154,7 @@ NavigationSceneConfig LoadNavigation(const YamlReader& r, double duration_s) {
   }
   c.position_sigma_m = r.Real("position_sigma_m", c.position_sigma_m, 0.0, 1e4);
   c.heading_sigma_deg = r.Real("heading_sigma_deg", c.heading_sigma_deg, 0.0, 180.0);
+  if (r.Has("laser_odometry")) c.laser_odometry = LoadLaserOdometry(r.Map("laser_odometry"));
   r.Finish();
   return c;
 }

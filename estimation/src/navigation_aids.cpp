@@ -95,18 +95,30 @@ double BodyPosition(NavigationFilter& f, const ImuMounting& m, const Eigen::Vect
   return f.Update(p_OB_N - X_NB.translation(), H, cov);
 }
 
-double BodyPoseFix(NavigationFilter& f, const ImuMounting& m, const Eigen::Isometry3d& X_NB_measured,
-                   const Eigen::Matrix<double, 6, 6>& cov) {
-  const Eigen::Isometry3d X_NB = BodyPose(f, m);
-  Matrix H = Jacobian(6);
-  H.block<3, 3>(0, F::kPosition).setIdentity();
-  H.block<3, 3>(0, F::kAttitude) = LeverArmJacobian(f, m);
-  H.block<3, 3>(3, F::kAttitude).setIdentity();
-  Eigen::VectorXd y(6);
-  y.head<3>() = X_NB_measured.translation() - X_NB.translation();
-  // The attitude error in U: C_NU,measured = C_NB,measured·C_BU = C_NU·exp([ψ×]).
-  y.tail<3>() = RotationVector(C_NU(f).transpose() * X_NB_measured.linear() * m.X_BU.linear());
-  return f.Update(y, H, cov);
+double MapRegistration(NavigationFilter& f, const ImuMounting& m, const Eigen::Isometry3d& X_KB_measured,
+                       const Eigen::Vector3d& c, const Eigen::Matrix<double, 6, Eigen::Dynamic>& basis,
+                       const Eigen::MatrixXd& covariance, double gate) {
+  using Matrix6 = Eigen::Matrix<double, 6, 6>;
+  const Eigen::Isometry3d X_KN = f.X_NK().inverse();
+  const Eigen::Isometry3d X_KB = X_KN * BodyPose(f, m);
+  // The measured pose's left difference from the predicted one, in K about
+  // its origin, Δ = X_KB,measured·X̂_KB⁻¹ ≈ (I + [φ×], ρ), taken to the
+  // registration's δ about c: Δ(p) = p + φ×(p − c) + (ρ + φ×c).
+  const Eigen::Isometry3d D = X_KB_measured * X_KB.inverse();
+  const Eigen::Vector3d phi = RotationVector(D.linear());
+  Eigen::Matrix<double, 6, 1> delta;
+  delta << D.translation() + phi.cross(c), phi;
+  Matrix6 M_c = Matrix6::Identity();  // [ρ; φ] → δ about c
+  M_c.block<3, 3>(0, 3) = -Skew(c);
+  // [ρ; φ] in K from [ξ_p; ψ_N] in N: the adjoint of X̂_KN, [[R, [p×]·R], [0, R]].
+  Matrix6 Ad = Matrix6::Zero();
+  Ad.block<3, 3>(0, 0) = Ad.block<3, 3>(3, 3) = X_KN.linear();
+  Ad.block<3, 3>(0, 3) = Skew(X_KN.translation()) * X_KN.linear();
+  const Eigen::MatrixXd H_pose = basis.transpose() * M_c * Ad;
+  Matrix H = Jacobian(static_cast<int>(basis.cols()));
+  H.middleCols<3>(F::kPosition) = H_pose.leftCols<3>();
+  H.middleCols<3>(F::kAttitude) = H_pose.rightCols<3>();
+  return f.UpdateInvariant(basis.transpose() * delta, H, -H_pose, covariance, gate);
 }
 
 }  // namespace marssim::estimation

@@ -18,6 +18,30 @@ Block3 GravityGradient(const core::LocalGravity& g, const Eigen::Vector3d& p) {
   return G;
 }
 
+/// The Joseph-form update of P (any size) by y = H·δx + noise(R): returns the
+/// correction δx and sets `nis` (Groves eq. 3.58; stays symmetric and positive
+/// through rounding). An innovation whose NIS exceeds `gate` changes nothing
+/// and gives an empty correction.
+template <class PMatrix>
+Eigen::VectorXd JosephUpdate(PMatrix& P, const Eigen::VectorXd& y, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
+                             double gate, double* nis) {
+  const Eigen::MatrixXd PHt = P * H.transpose();
+  const Eigen::MatrixXd S = H * PHt + R;
+  const Eigen::LDLT<Eigen::MatrixXd> S_ldlt(S);
+  *nis = y.dot(S_ldlt.solve(y));
+  if (!(*nis <= gate)) return Eigen::VectorXd();
+  const Eigen::MatrixXd K = S_ldlt.solve(PHt.transpose()).transpose();
+  const PMatrix I_KH = PMatrix::Identity(P.rows(), P.cols()) - K * H;
+  P = I_KH * P * I_KH.transpose() + K * R * K.transpose();
+  P = 0.5 * (P + P.transpose()).eval();
+  return K * y;
+}
+
+/// The pose part of the invariant error, [ξ_p; ψ_N], as indices into the 16 states.
+constexpr int kPoseIndex[6] = {NavigationFilter::kPosition,     NavigationFilter::kPosition + 1,
+                               NavigationFilter::kPosition + 2, NavigationFilter::kAttitude,
+                               NavigationFilter::kAttitude + 1, NavigationFilter::kAttitude + 2};
+
 }  // namespace
 
 Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
@@ -113,20 +137,46 @@ void NavigationFilter::Propagate(const ImuIncrement& raw) {
   // Trapezoidal discretisation of the process noise (Groves eq. 3.46 to first order in Φ).
   P_ = Phi * P_ * Phi.transpose() + 0.5 * (Phi * Q * Phi.transpose() + Q) * tau;
   P_ = 0.5 * (P_ + P_.transpose()).eval();
+  if (anchored_) C_K_ = (Phi * C_K_).eval();  // ζ stands still: cov(ξ, ζ) follows ξ alone
 }
 
-double NavigationFilter::Update(const Eigen::VectorXd& y, const Eigen::MatrixXd& H_standard, const Eigen::MatrixXd& R) {
-  const Eigen::MatrixXd H = H_standard * StandardFromInvariant();
-  const Eigen::MatrixXd PHt = P_ * H.transpose();
-  const Eigen::MatrixXd S = H * PHt + R;
-  const Eigen::LDLT<Eigen::MatrixXd> S_ldlt(S);
-  const Eigen::MatrixXd K = S_ldlt.solve(PHt.transpose()).transpose();
-  const StateVector dx = K * y;
-  // Joseph form: stays symmetric and positive through rounding (Groves eq. 3.58).
-  const Covariance I_KH = Covariance::Identity() - K * H;
-  P_ = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
-  P_ = 0.5 * (P_ + P_.transpose()).eval();
+void NavigationFilter::AnchorMap() {
+  anchored_ = true;
+  X_NK_ = Eigen::Isometry3d::Identity();
+  for (int j = 0; j < 6; ++j) {
+    C_K_.col(j) = P_.col(kPoseIndex[j]);
+    for (int i = 0; i < 6; ++i) P_K_(i, j) = P_(kPoseIndex[i], kPoseIndex[j]);
+  }
+}
 
+void NavigationFilter::DiffuseAnchor(const Eigen::Matrix<double, 6, 6>& Q) { P_K_ += Q; }
+
+double NavigationFilter::Update(const Eigen::VectorXd& y, const Eigen::MatrixXd& H_standard, const Eigen::MatrixXd& R) {
+  return UpdateInvariant(y, H_standard * StandardFromInvariant(), Eigen::MatrixXd::Zero(y.size(), 6), R);
+}
+
+double NavigationFilter::UpdateInvariant(const Eigen::VectorXd& y, const Eigen::MatrixXd& H, const Eigen::MatrixXd& H_K,
+                                         const Eigen::MatrixXd& R, double gate) {
+  double nis = 0.0;
+  if (!anchored_) {
+    Reset(JosephUpdate(P_, y, H, R, gate, &nis));
+    return nis;
+  }
+  // With the anchor: the same update on the joint covariance of [ξ; ζ].
+  constexpr int n = kStates + 6;
+  Eigen::Matrix<double, n, n> P;
+  P << P_, C_K_, C_K_.transpose(), P_K_;
+  Eigen::MatrixXd H_joint(y.size(), n);
+  H_joint << H, H_K;
+  Reset(JosephUpdate(P, y, H_joint, R, gate, &nis));
+  P_ = P.topLeftCorner<kStates, kStates>();
+  C_K_ = P.topRightCorner<kStates, 6>();
+  P_K_ = P.bottomRightCorner<6, 6>();
+  return nis;
+}
+
+void NavigationFilter::Reset(const Eigen::VectorXd& dx) {
+  if (dx.size() == 0) return;  // gated out
   // The correction multiplies the estimate from the left, X̂ ← exp(ξ̂)·X̂: the
   // whole pose and velocity turn about O by ψ̂_N, then shift. The invariant
   // error's reset is the identity to first order, so no aid turns the one
@@ -139,7 +189,13 @@ double NavigationFilter::Update(const Eigen::VectorXd& y, const Eigen::MatrixXd&
   b_g_ += dx.segment<3>(kGyroBias);
   b_a_ += dx.segment<3>(kAccelBias);
   b_h_ += dx(kBaroBias);
-  return y.dot(S_ldlt.solve(y));
+  if (dx.size() == kStates) return;
+  // K̂ ← exp(ζ̂)·K̂, in the same left form.
+  const Eigen::Quaterniond turn_K = RotationVectorToQuaternion(dx.segment<3>(kStates + 3));
+  Eigen::Isometry3d exp_zeta = Eigen::Isometry3d::Identity();
+  exp_zeta.linear() = turn_K.toRotationMatrix();
+  exp_zeta.translation() = dx.segment<3>(kStates);
+  X_NK_ = exp_zeta * X_NK_;
 }
 
 }  // namespace marssim::estimation

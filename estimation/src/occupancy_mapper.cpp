@@ -15,13 +15,6 @@
 namespace marssim::estimation {
 namespace {
 
-/// A figure as the scene file would write it (%g).
-std::string Number(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", x);
-  return text;
-}
-
 constexpr std::int64_t kHalfTile = kTileVoxels / 2;
 constexpr std::int64_t kKeyCentre = 1 << 15;  // OctoMap's tree_max_val: key of coordinate 0
 constexpr std::size_t kPointsPerThreadMin = 64;
@@ -52,10 +45,8 @@ void WriteTree(const octomap::OcTree& tree, const std::string& path) {
 
 void OccupancyMapConfig::Validate() const {
   auto fail = [](const std::string& what) { throw core::InputError("mapping: " + what); };
-  auto check = [&](const char* key, double value, const core::Interval& allowed) {
-    if (!allowed.Contains(value)) {
-      fail(std::string(key) + " must be in [" + Number(allowed.min) + ", " + Number(allowed.max) + "], got " + Number(value));
-    }
+  auto check = [](const char* key, double value, const core::Interval& allowed) {
+    core::RequireInside("mapping", key, value, allowed);
   };
   check("resolution_m", resolution_m, kResolution);
   check("max_range_m", max_range_m, kMaxRange);

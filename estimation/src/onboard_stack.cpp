@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <string>
 
 #include "marssim/core/atmosphere.hpp"
+#include "marssim/core/chi_square.hpp"
 #include "marssim/core/error.hpp"
 
 namespace marssim::estimation {
@@ -57,13 +60,59 @@ void StackConfig::Validate() const {
     Require(odometry_sigma_mps > 0.0 && std::isfinite(odometry_sigma_mps), "odometry_sigma_mps must be positive");
     Require(odometry_slip >= 0.0 && std::isfinite(odometry_slip), "odometry_slip must be finite and not negative");
   }
+  if (laser_odometry) {
+    Require(!lasers.empty(), "laser odometry on a vehicle without a laser");
+    laser_odometry->Validate();
+  }
 }
 
 OnboardStack::OnboardStack(const StackConfig& config, SolutionSink on_solution, ScanPlacer::Sink on_scan)
     : config_(config),
       gravity_(ValidatedPlanet(config), config.latitude_rad, config.origin_elevation_m),
       on_solution_(std::move(on_solution)) {
-  if (on_scan) placer_.emplace(config.lasers, std::move(on_scan));
+  on_scan_ = std::move(on_scan);
+  if (config_.laser_odometry) odometry_.emplace(*config_.laser_odometry);
+  if (on_scan_ || odometry_) placer_.emplace(config.lasers, [this](PlacedScan&& p) { OnPlaced(std::move(p)); });
+}
+
+void OnboardStack::OnPlaced(PlacedScan&& scan) {
+  if (odometry_) {
+    const Eigen::Isometry3d X_KN = fusion_ ? fusion_->filter().X_NK().inverse() : Eigen::Isometry3d::Identity();
+    if (std::optional<SweepFix> fix = odometry_->AddScan(scan, X_KN)) {
+      Fuse(*fix);
+      if (on_sweep_) on_sweep_(*fix);
+    }
+  }
+  if (on_scan_) on_scan_(std::move(scan));
+}
+
+void OnboardStack::Fuse(SweepFix& fix) {
+  if (!fusion_) return;
+  if (fix.first) {
+    fusion_->Measure(fix.stamp, [](NavigationFilter& f) { f.AnchorMap(); });
+    return;
+  }
+  const Registration& r = fix.registration;
+  if (r.constrained() == 0) return;
+  // What laying down this sweep's new terrain cost the map, then the fix.
+  const LaserOdometryConfig& lo = *config_.laser_odometry;
+  Eigen::Matrix<double, 6, 1> q;
+  q << Eigen::Vector3d::Constant(lo.map_drift_m * lo.map_drift_m), Eigen::Vector3d::Constant(lo.map_drift_rad * lo.map_drift_rad);
+  const Eigen::Matrix<double, 6, 6> Q = (q * fix.travelled_m).asDiagonal();
+  const ImuMounting mounting = config_.mounting;
+  const Eigen::Isometry3d X_KB = fix.X_KB();
+  const Eigen::Vector3d center = fix.X_KB_placed.translation();  // where the registration linearised
+  const double gate = core::ChiSquareQuantile(lo.gate_probability, r.constrained());
+  // Measure applies the fix at once (and again on any later replay): what it
+  // made of it then is the sweep's record.
+  const auto nis = std::make_shared<double>(std::numeric_limits<double>::quiet_NaN());
+  const bool on_time = fusion_->Measure(fix.stamp, [=](NavigationFilter& f) {
+    if (!f.anchored()) return;
+    f.DiffuseAnchor(Q);
+    *nis = MapRegistration(f, mounting, X_KB, center, r.basis, r.covariance, gate);
+  });
+  fix.nis = *nis;
+  fix.fused = on_time && *nis <= gate;
 }
 
 OnboardStack::~OnboardStack() = default;

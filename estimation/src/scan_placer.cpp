@@ -42,11 +42,13 @@ void ScanPlacer::PlaceReady() {
     Pending& p = pending_.front();
     const bool covered_from = first_pose_ && *first_pose_ <= p.scan.stamp;
     if (covered_from && (poses_.empty() || poses_.back().first < p.last_beam)) return;  // its poses are still to come
-    PlacedScan out{p.laser, p.scan.stamp, std::nullopt};
+    PlacedScan out{p.laser, p.scan.stamp, std::nullopt, 0, Eigen::Isometry3d::Identity()};
     const PlacedLaser& laser = lasers_.at(p.laser);
     if (covered_from && (p.sync || !laser.mount.turret)) {
       out.placed = PlaceScan(laser.mount, p.sync ? &*p.sync : nullptr, p.scan, laser.echoes,
                              [this](core::Time t) { return PoseAt(t); });
+      out.mid_stamp = p.scan.size() ? p.scan.BeamTime(p.scan.size() / 2) : p.scan.stamp;
+      out.X_NB_mid = PoseAt(out.mid_stamp);
     }
     pending_.pop_front();
     sink_(std::move(out));
@@ -70,7 +72,7 @@ Eigen::Isometry3d ScanPlacer::PoseAt(core::Time t) const {
 
 void ScanPlacer::Finish() {
   while (!pending_.empty()) {
-    sink_({pending_.front().laser, pending_.front().scan.stamp, std::nullopt});
+    sink_({pending_.front().laser, pending_.front().scan.stamp, std::nullopt, 0, Eigen::Isometry3d::Identity()});
     pending_.pop_front();
   }
 }

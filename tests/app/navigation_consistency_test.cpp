@@ -16,16 +16,6 @@ namespace fs = std::filesystem;
 using marssim::testing::TempDir;
 using marssim::testing::WriteFile;
 
-TEST(ChiSquareQuantile, MatchesTheTables) {
-  // Abramowitz & Stegun table 26.8, and the band the evaluator uses for one run.
-  EXPECT_NEAR(ChiSquareQuantile(0.025, 3), 0.2158, 1e-4);
-  EXPECT_NEAR(ChiSquareQuantile(0.975, 3), 9.3484, 1e-4);
-  EXPECT_NEAR(ChiSquareQuantile(0.025, 30), 16.791, 1e-3);
-  EXPECT_NEAR(ChiSquareQuantile(0.975, 30), 46.979, 1e-3);
-  EXPECT_NEAR(ChiSquareQuantile(0.5, 2), 2.0 * std::log(2.0), 1e-9);  // χ²₂ is exponential with mean 2
-  EXPECT_NEAR(ChiSquareQuantile(0.975, 300), 349.87, 0.02);
-}
-
 /// A run folder whose vehicle "v" has NEES rows `f(run, epoch)` at 0.1 s epochs.
 template <typename F>
 fs::path NeesRun(const fs::path& root, int run, int epochs, F f) {

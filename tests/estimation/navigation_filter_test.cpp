@@ -244,3 +244,35 @@ TEST(NavigationFilter, AStraightDriveLeavesTheHeadingAsUncertainAsTheAlignmentDi
 }
 
 }  // namespace marssim::estimation
+
+namespace marssim::estimation {
+
+TEST(NavigationFilter, AnAnchorChangesNoEstimateOfTheSixteenStates) {
+  // The anchor rides beside the filter: the same intervals and aids give the
+  // same solution and covariance with or without it (to rounding).
+  const core::LocalGravity gravity(core::Mars(), 0.3, 0.0);
+  const ImuNoiseFigures fig = testing::Adis16488();
+  InertialState s;
+  s.p_OU_N = Eigen::Vector3d(10, -5, -1);
+  NavigationFilter plain(gravity, fig, s, NavigationFilter::StateVector::Constant(0.01).asDiagonal());
+  NavigationFilter anchored = plain;
+  anchored.AnchorMap();
+  const Eigen::Matrix<double, 6, 6> anchor_at_start = anchored.anchor_covariance();
+  for (int k = 0; k < 400; ++k) {
+    const ImuIncrement in{Eigen::Vector3d(1e-5, -2e-5, 3e-4), (Eigen::Vector3d(0.01, 0, 0) - gravity.g_N(s.p_OU_N)) * 0.005, 0.005};
+    plain.Propagate(in);
+    anchored.Propagate(in);
+    if (k % 20 == 0) {
+      ZeroVelocity(plain, 0.05);
+      ZeroVelocity(anchored, 0.05);
+    }
+  }
+  EXPECT_LT((plain.state().p_OU_N - anchored.state().p_OU_N).norm(), 1e-9);
+  EXPECT_LT((plain.covariance() - anchored.covariance()).norm(), 1e-12);
+  // The anchor (the start's pose error) only learns from the updates, through
+  // its correlation with the states they see: its variances never grow.
+  EXPECT_LE((anchored.anchor_covariance().diagonal() - anchor_at_start.diagonal()).maxCoeff(), 1e-15);
+  EXPECT_LT(anchored.anchor_covariance().trace(), anchor_at_start.trace());
+}
+
+}  // namespace marssim::estimation

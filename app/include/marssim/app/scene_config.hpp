@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "marssim/core/yaml_override.hpp"
+#include "marssim/estimation/laser_odometry.hpp"
 #include "marssim/estimation/occupancy_mapper.hpp"
 #include "marssim/estimation/scan_projection.hpp"
 #include "marssim/render/frame_spec.hpp"
@@ -114,6 +115,9 @@ struct NavigationSceneConfig {
   double alignment_s = 10.0;       // standing still at the start: hold the first mission waypoint this long
   double position_sigma_m = 0.1;   // 1σ of the known start position, per axis
   double heading_sigma_deg = 1.0;  // 1σ of the known start heading
+  /// Laser odometry against the vehicle's own map aids the filter (the key
+  /// `laser_odometry`; absent: the lasers only map).
+  std::optional<estimation::LaserOdometryConfig> laser_odometry;
 };
 
 struct VehicleConfig {

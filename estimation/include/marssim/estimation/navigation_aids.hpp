@@ -43,8 +43,15 @@ double BaroAltitude(NavigationFilter& f, const ImuMounting& m, double altitude_m
 /// (laser odometry, prior-map fixes).
 double BodyPosition(NavigationFilter& f, const ImuMounting& m, const Eigen::Vector3d& p_OB_N, const Eigen::Matrix3d& covariance);
 
-/// A pose of the body in N, with the covariance of [position; attitude error in N].
-double BodyPoseFix(NavigationFilter& f, const ImuMounting& m, const Eigen::Isometry3d& X_NB,
-                   const Eigen::Matrix<double, 6, 6>& covariance);
+/// A registration of a laser sweep against the local map, whose frame is K
+/// (NavigationFilter::AnchorMap; the filter must be anchored): the body pose in
+/// K, X_KB, measured in the combinations z = basisᵀ·δ with `covariance`, where
+/// δ = [t; ω] is a pose change about the point `center_K`,
+/// p' = c + exp([ω×])·(p − c) + t (a Registration's basis and covariance).
+/// The truth is X_KB = K̂⁻¹·exp(−ζ)·exp(ξ)·X̂_NB, so the measurement sees the
+/// drift ξ − ζ through K̂'s adjoint. A NIS above `gate` is refused (returned, nothing changes).
+double MapRegistration(NavigationFilter& f, const ImuMounting& m, const Eigen::Isometry3d& X_KB_measured,
+                       const Eigen::Vector3d& center_K, const Eigen::Matrix<double, 6, Eigen::Dynamic>& basis,
+                       const Eigen::MatrixXd& covariance, double gate);
 
 }  // namespace marssim::estimation

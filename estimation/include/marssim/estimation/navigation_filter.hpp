@@ -1,5 +1,8 @@
 #pragma once
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <limits>
 
 #include "marssim/estimation/strapdown_ins.hpp"
 
@@ -72,6 +75,30 @@ class NavigationFilter {
   /// normalised innovation squared yᵀS⁻¹y, which a gate may compare with χ²(m).
   double Update(const Eigen::VectorXd& residual, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R);
 
+  /// The local map's frame K, in which laser registration measures the body's
+  /// pose. The map is built on the poses the vehicle believed, so it carries
+  /// the error the solution had when it was laid down: K = exp(ζ)·K̂ with
+  /// ζ = [ζ_p; ζ_ψ] in N, in the same left form as ξ. AnchorMap declares the
+  /// solution's N of this moment to be K (K̂ = N, ζ = ξ's pose part, fully
+  /// correlated with it: a stochastic clone, Roumeliotis & Burdick 2002), so
+  /// that a registration measures ξ − ζ, the drift since the map, and never
+  /// makes the filter surer of its position than the map is. ζ is carried
+  /// beside the 16 states (its covariance and cross-covariance), corrected by
+  /// every update through that correlation; a new anchor replaces the old one.
+  void AnchorMap();
+  bool anchored() const { return anchored_; }
+  const Eigen::Isometry3d& X_NK() const { return X_NK_; }
+  /// The covariance of ζ.
+  const Eigen::Matrix<double, 6, 6>& anchor_covariance() const { return P_K_; }
+  /// Adds `Q` to ζ's covariance: what laying down new map costs (the map's own drift).
+  void DiffuseAnchor(const Eigen::Matrix<double, 6, 6>& Q);
+  /// A measurement given in the filter's own error coordinates: H_invariant
+  /// (m × 16) on the invariant error ξ (ξ_p, ξ_v, ψ_N, biases) and H_anchor
+  /// (m × 6) on ζ. Returns the NIS; one above `gate` changes nothing.
+  double UpdateInvariant(const Eigen::VectorXd& residual, const Eigen::MatrixXd& H_invariant,
+                         const Eigen::MatrixXd& H_anchor, const Eigen::MatrixXd& R,
+                         double gate = std::numeric_limits<double>::infinity());
+
   const InertialState& state() const { return ins_.state(); }
   /// The covariance of the error state above (δp, δv, ψ_U, …), from the
   /// invariant one the filter keeps.
@@ -100,7 +127,13 @@ class NavigationFilter {
   Eigen::Vector3d w_U_ = Eigen::Vector3d::Zero(), f_U_ = Eigen::Vector3d::Zero();
   bool still_ = false;
   Eigen::Matrix3d still_C_NU_ = Eigen::Matrix3d::Identity();  // the attitude a still spell began with
+  bool anchored_ = false;
+  Eigen::Isometry3d X_NK_ = Eigen::Isometry3d::Identity();
+  Eigen::Matrix<double, kStates, 6> C_K_ = Eigen::Matrix<double, kStates, 6>::Zero();  // cov(ξ, ζ)
+  Eigen::Matrix<double, 6, 6> P_K_ = Eigen::Matrix<double, 6, 6>::Zero();
   Covariance StandardFromInvariant() const;
+  /// Applies the error-state correction (the 16 states, then ζ's six if anchored).
+  void Reset(const Eigen::VectorXd& dx);
 };
 
 /// [v×], the matrix of the cross product v × ·.

@@ -13,6 +13,7 @@
 #include "marssim/core/planet.hpp"
 #include "marssim/estimation/alignment.hpp"
 #include "marssim/estimation/delayed_fusion.hpp"
+#include "marssim/estimation/laser_odometry.hpp"
 #include "marssim/estimation/navigation_aids.hpp"
 #include "marssim/estimation/scan_placer.hpp"
 
@@ -47,6 +48,8 @@ struct StackConfig {
   double baro_bias_walk = 0.0;             // [m/√s]
   core::Time max_delay = core::FromSeconds(10.0);  // how late an aid may arrive
   std::vector<PlacedLaser> lasers;                 // laser k, for placing its scans
+  /// Laser odometry against the vehicle's own map (none: the lasers do not aid).
+  std::optional<LaserOdometryConfig> laser_odometry;
   void Validate() const;                   // core::InputError naming the field
 };
 
@@ -64,6 +67,7 @@ struct NavigationSolution {
 class OnboardStack : public comm::MessageSink {
  public:
   using SolutionSink = std::function<void(const NavigationSolution&)>;
+  using SweepSink = std::function<void(const SweepFix&)>;
   /// `on_solution` hears the solution after every IMU sample from the levelling
   /// on; `on_scan` (optional) every laser scan once the solutions cover it,
   /// placed on them (ScanPlacer).
@@ -74,6 +78,8 @@ class OnboardStack : public comm::MessageSink {
   const NavigationFilter* filter() const;
   /// The end of the messages: hands on the scans still waiting for solutions, unplaced.
   void Finish();
+  /// Hears every laser-odometry sweep once it is registered (its status, its fix).
+  void SetSweepSink(SweepSink sink) { on_sweep_ = std::move(sink); }
 
  private:
   void OnImu(const comm::ImuSample& m);
@@ -84,12 +90,19 @@ class OnboardStack : public comm::MessageSink {
   /// Whether the alignment is over at `stamp` (its time counts from the first IMU sample's interval).
   bool AlignedAt(core::Time stamp) const;
   void Emit(core::Time stamp);
+  /// A scan the placer placed: to the laser odometry, then to the caller.
+  void OnPlaced(PlacedScan&& scan);
+  /// Offers a sweep's fix to the filter and records what it made of it.
+  void Fuse(SweepFix& fix);
 
   StackConfig config_;
   core::LocalGravity gravity_;
   SolutionSink on_solution_;
   std::unique_ptr<DelayedFusion> fusion_;
   std::optional<ScanPlacer> placer_;
+  ScanPlacer::Sink on_scan_;
+  std::optional<LaserOdometry> odometry_;
+  SweepSink on_sweep_;
   core::Time first_stamp_ = 0;
   int samples_ = 0;
   Eigen::Vector3d gyro_sum_ = Eigen::Vector3d::Zero(), force_sum_ = Eigen::Vector3d::Zero();

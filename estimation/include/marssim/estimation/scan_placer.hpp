@@ -23,6 +23,8 @@ struct PlacedScan {
   std::size_t laser = 0;
   core::Time stamp = 0;                 // the scan's, on the vehicle's clock
   std::optional<PlacedPoints> placed;   // in N
+  core::Time mid_stamp = 0;             // its middle beam's firing stamp
+  Eigen::Isometry3d X_NB_mid = Eigen::Isometry3d::Identity();  // the body pose it was placed on there
 };
 
 /// A laser as the vehicle places its scans: its mount, and which echoes its clouds hold.

@@ -8,16 +8,12 @@
 #include <iostream>
 #include <sstream>
 
+#include "bench_scans.hpp"
 #include "marssim/app/commands.hpp"
 #include "marssim/app/world.hpp"
 #include "marssim/core/error.hpp"
 #include "marssim/core/parallel.hpp"
-#include "marssim/core/rotation.hpp"
 #include "marssim/estimation/occupancy_mapper.hpp"
-#include "marssim/estimation/scan_projection.hpp"
-#include "marssim/sensors/laser_mount.hpp"
-#include "marssim/sensors/utm30lx.hpp"
-#include "marssim/terrain/procedural.hpp"
 
 namespace marssim::app {
 namespace {
@@ -30,35 +26,13 @@ struct RecordedScan {
   std::vector<Eigen::Vector3d> points;
 };
 
-/// Scans of one UTM-30LX over `seconds`: on a UGV's turret (4 s per
-/// revolution, 0.5 m/s) or a UAV's vertical mount (10 m up, 2 m/s).
+/// The bench's scans in the mapper's frame (local ENU).
 std::vector<RecordedScan> Record(const terrain::RayScene& scene, const terrain::HeightGrid& grid,
                                  const core::MapFrame& frame, bool turret, double seconds) {
-  const sensors::LaserMount mount = turret ? sensors::LaserMount::Turret(comm::UgvTurret({0, 0, -0.2}, 0.25), sensors::TurretMotion{4.0})
-                                           : sensors::LaserMount::Fixed(comm::UavVerticalMount({0, 0, 0.1}));
-  sensors::Utm30lxConfig config;
-  const sensors::Utm30lx laser(config);
-  const double speed = turret ? 0.5 : 2.0, height = turret ? 0.5 : 10.0;
-  const Eigen::Vector3d start = frame.origin_M() - Eigen::Vector3d(0.5 * speed * seconds, 0, 0);
-  auto X_NB = [&](core::Time t) {
-    const Eigen::Vector3d p = start + Eigen::Vector3d(speed * core::ToSeconds(t), 0, 0);
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() = core::RotationFromYawPitchRoll(core::kPi / 2, 0, 0);  // heading east
-    X.translation() = frame.ToNav(Eigen::Vector3d(p.x(), p.y(), grid.ElevationAt(p.x(), p.y()).value_or(0) + height));
-    return X;
-  };
   std::vector<RecordedScan> scans;
-  terrain::RayBatch rays;
-  for (core::Time t = 0; t + sensors::kUtmScanPeriod <= core::FromSeconds(seconds); t += sensors::kUtmScanPeriod) {
-    const core::PoseTrack track =
-        core::PoseTrack::Sample(t, sensors::kUtmScanPeriod / 16, 16, [&](core::Time ti) { return X_NB(ti) * mount.X_BL(ti); });
-    core::RandomStream rng = core::RandomStream::Derive(1, turret ? "ugv" : "uav", "bench", scans.size());
-    comm::LaserScan scan;
-    laser.Simulate(scene, track, t, rng, rays, &scan, nullptr);
-    std::vector<Eigen::Vector3d> p_N;
-    estimation::ProjectScan(scan, track, estimation::CloudEchoes::kReported, &p_N);
-    RecordedScan r{core::MapFrame::NavToWorld(track.At(t).translation()), {}};
-    for (const auto& p : p_N) r.points.push_back(core::MapFrame::NavToWorld(p));
+  for (const BenchScan& s : SimulateBenchScans(scene, grid, frame, {turret, seconds, false, 0.0})) {
+    RecordedScan r{core::MapFrame::NavToWorld(s.origin_N), {}};
+    for (const auto& p : s.points_N) r.points.push_back(core::MapFrame::NavToWorld(p));
     scans.push_back(std::move(r));
   }
   return scans;
@@ -124,15 +98,7 @@ void BenchMapping(const BenchMappingOptions& o) {
   if (o.scanner != "both" && o.scanner != "turret" && o.scanner != "uav") {
     throw core::InputError("--scanner must be turret, uav or both, got '" + o.scanner + "'");
   }
-  terrain::TerrainGeneration g;
-  g.size_x_m = g.size_y_m = 200.0;
-  g.resolution_m = 0.2;
-  g.detail.seed = 5;
-  g.detail.crater_density_per_km2 = 2000;
-  g.detail.crater_max_diameter_m = 20;
-  g.detail.rock_area_fraction = 0.05;
-  g.detail.roughness_rms_m = 0.04;
-  const terrain::HeightGrid grid = terrain::GenerateTerrain(g);
+  const terrain::HeightGrid grid = BenchTerrain();
   const core::MapFrame frame = FrameForGrid(grid);
   const terrain::RayScene scene(grid, frame, {});
   estimation::OccupancyMapConfig config;

@@ -40,6 +40,7 @@ struct Cli {
   BenchRaycastOptions bench;
   BenchPhysicsOptions bench_physics;
   BenchMappingOptions bench_mapping;
+  BenchSlamOptions bench_slam;
   BenchNavigationOptions bench_navigation;
   NavigateOptions navigate;
   ServeOptions serve;
@@ -194,6 +195,12 @@ void AddBench(CLI::App& app, Cli& cli) {
   m->add_option("--scanner", cli.bench_mapping.scanner, "turret (a UGV's turret sweep), uav (a vertical UAV scan) or both")
       ->capture_default_str();
   m->callback([&] { BenchMapping(cli.bench_mapping); });
+  auto* sl = b->add_subcommand("slam", "Laser odometry's registration time per sweep, points per second and residual error, UGV turret and UAV");
+  sl->add_option("--seconds", cli.bench_slam.seconds, "Seconds of scans per scanner (the UAV flies them there and back)")
+      ->check(Bounded(4, 600))->capture_default_str();
+  sl->add_option("--min-normal-rms", cli.bench_slam.min_normal_rms, "The degeneracy test's threshold (navigation.laser_odometry.min_normal_rms)")
+      ->check(Bounded(0, 1))->capture_default_str();
+  sl->callback([&] { BenchSlam(cli.bench_slam); });
   auto* n = b->add_subcommand("navigation", "The on-board INS and navigation filter's cost per simulated second of one vehicle, and a closed-loop six-vehicle fleet's real-time factor");
   n->add_option("--seconds", cli.bench_navigation.seconds, "Simulated seconds")->check(Bounded(1, 86400))->capture_default_str();
   n->add_option("--imu-rate", cli.bench_navigation.imu_rate_hz, "IMU output rate [Hz]")->check(Bounded(10, 2460))->capture_default_str();

@@ -30,7 +30,15 @@ std::optional<SweepFix> LaserOdometry::AddScan(PlacedScan scan, const Eigen::Iso
   return fix;
 }
 
+void LaserOdometry::JoinPending() {
+  if (pending_.empty()) return;
+  map_.Insert(VoxelDownsample(pending_, config_.map_cell_m));
+  map_.RemoveFarFrom(*last_center_);
+  pending_.clear();
+}
+
 SweepFix LaserOdometry::CloseSweep() {
+  JoinPending();
   SweepFix fix;
   const PlacedScan& middle = sweep_[sweep_.size() / 2];
   fix.stamp = middle.mid_stamp;
@@ -50,8 +58,8 @@ SweepFix LaserOdometry::CloseSweep() {
   const Eigen::Vector3d center_K = fix.registration.correction * center;
   fix.travelled_m = last_center_ ? (center_K - *last_center_).norm() : 0.0;
   last_center_ = center_K;
-  map_.Insert(VoxelDownsample(points, config_.map_cell_m));
-  map_.RemoveFarFrom(center_K);
+  pending_ = std::move(points);
+  if (fix.first) JoinPending();
   return fix;
 }
 

@@ -80,6 +80,7 @@ void OnboardStack::OnPlaced(PlacedScan&& scan) {
     const Eigen::Isometry3d X_KN = fusion_ ? fusion_->filter().X_NK().inverse() : Eigen::Isometry3d::Identity();
     if (std::optional<SweepFix> fix = odometry_->AddScan(scan, X_KN)) {
       Fuse(*fix);
+      if (!fix->first && fix->registration.constrained() > 0 && !fix->fused) odometry_->Refuse();
       if (on_sweep_) on_sweep_(*fix);
     }
   }

@@ -161,6 +161,8 @@ std::vector<BadInput> Catalogue() {
       {"BenchPhysicsSlowRate", {"bench", "physics", "--rate", "50"}, {}, "--rate"},
       {"BenchMappingUnknownScanner", {"bench", "mapping", "--scanner", "sideways"}, {}, "sideways"},
       {"BenchMappingZeroSeconds", {"bench", "mapping", "--seconds", "0"}, {}, "--seconds"},
+      {"BenchSlamTooShort", {"bench", "slam", "--seconds", "1"}, {}, "--seconds"},
+      {"BenchSlamNormalRmsAboveOne", {"bench", "slam", "--min-normal-rms", "2"}, {}, "--min-normal-rms"},
       {"BenchNavigationZeroSeconds", {"bench", "navigation", "--seconds", "0"}, {}, "--seconds"},
       {"BenchNavigationImuRateTooHigh", {"bench", "navigation", "--imu-rate", "5000"}, {}, "--imu-rate"},
       {"BenchNavigationFleetTooShort", {"bench", "navigation", "--fleet-seconds", "5"}, {}, "--fleet-seconds"},

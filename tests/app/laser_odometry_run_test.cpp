@@ -85,6 +85,20 @@ TEST(LaserOdometryRun, TheSameOnOneThreadOrTwo) {
   }
 }
 
+TEST(LaserOdometryRun, NavigateOnTheRecordReproducesTheSweepsAndTheEstimate) {
+  TempDir dir;
+  const auto run = marssim::testing::RunMarssim({"run", marssim::testing::SourceDir() + "/scenes/plain_degenerate.yaml", "--out",
+                                                 dir / "run", "--no-progress", "--set", "duration_s=16"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto again = marssim::testing::RunMarssim({"navigate", dir / "run/records/ugv.msgs", "--out", dir / "again"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  for (const char* f : {"estimates/ugv_sweeps.csv", "trajectories/ugv_estimate.tum"}) {
+    const std::string one = ReadFile(dir / (std::string("run/") + f));
+    EXPECT_GT(one.size(), 500u) << f;
+    EXPECT_TRUE(one == ReadFile(dir / (std::string("again/") + f))) << f;
+  }
+}
+
 TEST(LaserOdometryRun, ABadKeyOrAVehicleWithoutALaserIsRefusedNamingIt) {
   TempDir dir;
   const std::string base = R"(name: t

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "marssim/core/yaml_override.hpp"
+#include "marssim/estimation/scan_registration.hpp"
 #include "marssim/terrain/height_grid.hpp"
 
 namespace marssim::app {
@@ -70,6 +71,13 @@ struct BenchMappingOptions {
 };
 /// `marssim bench mapping`: plain OcTree::insertPointCloud against the mapper, same scans; rates, ratio, tree check.
 void BenchMapping(const BenchMappingOptions& options);
+
+struct BenchSlamOptions {
+  double seconds = 60.0;  // of scans per scanner (the UAV flies this twice: there and back)
+  double min_normal_rms = estimation::RegistrationConfig{}.min_normal_rms;  // the degeneracy test's threshold
+};
+/// `marssim bench slam`: laser odometry's registration time per sweep, points per second and residual error.
+void BenchSlam(const BenchSlamOptions& options);
 
 struct RunCommandOptions {
   std::string scene;

@@ -25,9 +25,13 @@ struct LaserOdometryConfig {
   /// voxel's points come from several scan lines before it is full.
   double map_cell_m = 0.2;
   /// The local map's own drift, a random walk of its frame per √m the sweeps'
-  /// centres move (new terrain is laid down on registrations of partial overlap).
-  double map_drift_m = 0.01;      // [m/√m]
-  double map_drift_rad = 1e-4;    // [rad/√m]
+  /// centres move: new terrain is laid down on registrations of partial
+  /// overlap, each a little off, so the map bends as it grows. `marssim bench
+  /// slam` leaves 0.038° of rotation and 2.8 cm of translation per turret sweep
+  /// on 1 m of travel (most of it along the free x and y): 6.6e-4 rad/√m, and
+  /// 2 cm/√m.
+  double map_drift_m = 0.02;      // [m/√m]
+  double map_drift_rad = 7e-4;    // [rad/√m]
   /// A fix whose innovation is less likely than this under its own covariance
   /// (its NIS above χ²_k's quantile) is refused: a registration that slid.
   double gate_probability = 0.999;
@@ -67,14 +71,20 @@ class LaserOdometry {
   /// at or past the sweep's span closes it: the closed sweep's fix is
   /// returned, and that scan begins the next sweep.
   std::optional<SweepFix> AddScan(PlacedScan scan, const Eigen::Isometry3d& X_KN);
+  /// The filter refused the last fix: its sweep stays out of the map, which
+  /// holds only what the filter believes. Otherwise a sweep joins the map,
+  /// with its correction, when the next one closes (the first one at once).
+  void Refuse() { pending_.clear(); }
   const SurfaceMap& map() const { return map_; }
 
  private:
   SweepFix CloseSweep();
+  void JoinPending();
 
   LaserOdometryConfig config_;
   SurfaceMap map_;
   std::vector<PlacedScan> sweep_;
+  std::vector<Eigen::Vector3d> pending_;  // the last closed sweep, corrected, waiting to join the map
   std::optional<Eigen::Vector3d> last_center_;
 };
 

@@ -95,14 +95,18 @@ void OnboardStack::Fuse(SweepFix& fix) {
   }
   const Registration& r = fix.registration;
   if (r.constrained() == 0) return;
-  // What laying down this sweep's new terrain cost the map, then the fix.
+  // What laying down this sweep's new terrain cost the map, then the fix. The
+  // map bends where it grows, about the sweep's centre c: a change [t; ω]
+  // there is ζ = [t + c×ω; ω] in ζ's form about O.
   const LaserOdometryConfig& lo = *config_.laser_odometry;
+  const Eigen::Vector3d center = fix.X_KB_placed.translation();  // where the registration linearised
   Eigen::Matrix<double, 6, 1> q;
   q << Eigen::Vector3d::Constant(lo.map_drift_m * lo.map_drift_m), Eigen::Vector3d::Constant(lo.map_drift_rad * lo.map_drift_rad);
-  const Eigen::Matrix<double, 6, 6> Q = (q * fix.travelled_m).asDiagonal();
+  Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Identity();
+  M.block<3, 3>(0, 3) = Skew(center);
+  const Eigen::Matrix<double, 6, 6> Q = M * (q * fix.travelled_m).asDiagonal() * M.transpose();
   const ImuMounting mounting = config_.mounting;
   const Eigen::Isometry3d X_KB = fix.X_KB();
-  const Eigen::Vector3d center = fix.X_KB_placed.translation();  // where the registration linearised
   const double gate = core::ChiSquareQuantile(lo.gate_probability, r.constrained());
   // Measure applies the fix at once (and again on any later replay): what it
   // made of it then is the sweep's record.

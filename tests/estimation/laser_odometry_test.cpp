@@ -8,18 +8,10 @@
 namespace marssim::estimation {
 namespace {
 
+using testing::Outcrop;
 using testing::Rectangle;
 
 constexpr core::Time kScan = 25'000'000;  // 40 Hz
-
-/// Ground, a slope and walls facing three ways around the body at (10, 5, −1).
-std::vector<Rectangle> Outcrop() {
-  return {{{-10, -15, 0}, {40, 0, 0}, {0, 40, 0}},
-          {{0, 15, 0}, {20, 0, 0}, {0, 5, -4}},
-          {{25, -10, 0}, {0, 20, 0}, {0, 0, -6}},
-          {{-5, -10, 0}, {0, 6, 0}, {2, 0, -5}},
-          {{0, -12, 0}, {15, 0, 0}, {0, 0, -4}}};
-}
 
 Eigen::Isometry3d Body(const Eigen::Vector3d& offset = Eigen::Vector3d::Zero()) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();

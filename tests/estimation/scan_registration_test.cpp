@@ -11,19 +11,12 @@
 namespace marssim::estimation {
 namespace {
 
+using testing::Outcrop;
 using testing::Rectangle;
 using testing::SampleRectangles;
 
 const Eigen::Vector3d kCenter(10.0, 5.0, -1.0);
 
-/// Ground, a slope, and walls facing three ways around kCenter: every direction constrained.
-std::vector<Rectangle> Outcrop() {
-  return {{{-10, -15, 0}, {40, 0, 0}, {0, 40, 0}},
-          {{0, 15, 0}, {20, 0, 0}, {0, 5, -4}},
-          {{25, -10, 0}, {0, 20, 0}, {0, 0, -6}},
-          {{-5, -10, 0}, {0, 6, 0}, {2, 0, -5}},
-          {{0, -12, 0}, {15, 0, 0}, {0, 0, -4}}};
-}
 /// A bare plain: nothing fixes x, y or the heading.
 std::vector<Rectangle> Plain() { return {{{-20, -20, 0}, {60, 0, 0}, {0, 50, 0}}}; }
 /// A plain beside one straight canyon wall along x: nothing fixes x.

@@ -34,4 +34,14 @@ inline std::vector<Eigen::Vector3d> SampleRectangles(const std::vector<Rectangle
   return points;
 }
 
+/// Ground, a slope, and walls facing three ways around (10, 5, −1): a scene
+/// that constrains every direction of a pose there.
+inline std::vector<Rectangle> Outcrop() {
+  return {{{-10, -15, 0}, {40, 0, 0}, {0, 40, 0}},
+          {{0, 15, 0}, {20, 0, 0}, {0, 5, -4}},
+          {{25, -10, 0}, {0, 20, 0}, {0, 0, -6}},
+          {{-5, -10, 0}, {0, 6, 0}, {2, 0, -5}},
+          {{0, -12, 0}, {15, 0, 0}, {0, 0, -4}}};
+}
+
 }  // namespace marssim::estimation::testing

@@ -13,7 +13,7 @@ namespace {
 
 // χ²(3)'s 2.5 % and 97.5 % points.
 constexpr double kNeesLow = 0.2158, kNeesHigh = 9.3484;
-constexpr double kTiltBin_m = 1.0;   // the resolution of "the second half of the path"
+constexpr double kPathBin_m = 1.0;   // the resolution of "the second half of the path"
 constexpr double kRpeStep_m = 0.1;   // the spacing of the poses segments start and end at
 
 double Rms(double sum_sq, std::size_t n) { return n > 0 ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0; }
@@ -76,10 +76,14 @@ void NavigationEvaluator::Score(const ScoredEstimate& e) {
   vertical_sq_ += dp.z() * dp.z();
   last_horizontal_sigma_ = std::sqrt(std::max(0.0, e.P(0, 0) + e.P(1, 1)));
   attitude_sq_ += angle * angle;
+  const double heading = core::YawPitchRollFromRotation(e.X_NB.linear())[0] - core::YawPitchRollFromRotation(X_true.linear())[0];
+  const double wrapped = std::remainder(heading, 2.0 * M_PI);
+  heading_sq_ += wrapped * wrapped;
   last_error_N_ = dp;
   ++epochs_;
   const Eigen::Vector3d e_B = angle * error.axis();
   ScorePath(X_true, e.X_NB, e_B);
+  path_bins_.back().position_sq += dp.squaredNorm();
   const Eigen::Vector3d nees(position_nees_.Add(dp, e.P.topLeftCorner<3, 3>()),
                              velocity_nees_.Add(e.v_NB_N - v_true, e.P.block<3, 3>(3, 3)),
                              attitude_nees_.Add(e_B, e.P.bottomRightCorner<3, 3>()));
@@ -90,11 +94,11 @@ void NavigationEvaluator::ScorePath(const Eigen::Isometry3d& X_true, const Eigen
                                     const Eigen::Vector3d& e_B) {
   if (last_true_p_) path_m_ += (X_true.translation() - *last_true_p_).norm();
   last_true_p_ = X_true.translation();
-  const auto bin = static_cast<std::size_t>(path_m_ / kTiltBin_m);
-  if (tilt_bins_.size() <= bin) tilt_bins_.resize(bin + 1);
-  tilt_bins_[bin].roll_sq += e_B.x() * e_B.x();
-  tilt_bins_[bin].pitch_sq += e_B.y() * e_B.y();
-  ++tilt_bins_[bin].epochs;
+  const auto bin = static_cast<std::size_t>(path_m_ / kPathBin_m);
+  if (path_bins_.size() <= bin) path_bins_.resize(bin + 1);
+  path_bins_[bin].roll_sq += e_B.x() * e_B.x();
+  path_bins_[bin].pitch_sq += e_B.y() * e_B.y();
+  ++path_bins_[bin].epochs;
 
   if (!path_.empty() && path_m_ - path_.back().s_m < kRpeStep_m) return;
   path_.push_back({path_m_, X_true, X_estimate});
@@ -113,6 +117,18 @@ void NavigationEvaluator::ScorePath(const Eigen::Isometry3d& X_true, const Eigen
   while (path_.size() > 1 && path_[1].s_m <= path_m_ - longest) path_.pop_front();
 }
 
+NavigationEvaluator::PathBin NavigationEvaluator::Half(bool second) const {
+  const auto middle = std::min(path_bins_.size(), static_cast<std::size_t>(0.5 * path_m_ / kPathBin_m));
+  PathBin sum;
+  for (std::size_t b = second ? middle : 0; b < (second ? path_bins_.size() : middle); ++b) {
+    sum.roll_sq += path_bins_[b].roll_sq;
+    sum.pitch_sq += path_bins_[b].pitch_sq;
+    sum.position_sq += path_bins_[b].position_sq;
+    sum.epochs += path_bins_[b].epochs;
+  }
+  return sum;
+}
+
 NavigationFigures NavigationEvaluator::Figures(double distance_m) const {
   NavigationFigures f;
   f.epochs = epochs_;
@@ -128,12 +144,10 @@ NavigationFigures NavigationEvaluator::Figures(double distance_m) const {
   f.position_nees = position_nees_.Mean();
   f.velocity_nees = velocity_nees_.Mean();
   f.attitude_nees = attitude_nees_.Mean();
-  TiltBin second_half;
-  for (std::size_t b = static_cast<std::size_t>(0.5 * path_m_ / kTiltBin_m); b < tilt_bins_.size(); ++b) {
-    second_half.roll_sq += tilt_bins_[b].roll_sq;
-    second_half.pitch_sq += tilt_bins_[b].pitch_sq;
-    second_half.epochs += tilt_bins_[b].epochs;
-  }
+  f.heading_rms_deg = core::RadToDeg(std::sqrt(heading_sq_ / n));
+  const PathBin first_half = Half(false), second_half = Half(true);
+  f.position_ate_rms_first_half_m = Rms(first_half.position_sq, first_half.epochs);
+  f.position_ate_rms_second_half_m = Rms(second_half.position_sq, second_half.epochs);
   f.roll_rms_second_half_deg = core::RadToDeg(Rms(second_half.roll_sq, second_half.epochs));
   f.pitch_rms_second_half_deg = core::RadToDeg(Rms(second_half.pitch_sq, second_half.epochs));
   f.rpe_10m_rms_m = Rms(rpe_[0].sq, rpe_[0].segments);

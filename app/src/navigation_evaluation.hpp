@@ -40,6 +40,11 @@ struct NavigationFigures {
   double position_ate_rms_m = 0.0;        // RMS of the 3-D position error over the epochs
   double vertical_rms_m = 0.0;            // RMS of its vertical part
   double attitude_rms_deg = 0.0;          // RMS of the angle between the believed and the true attitude
+  double heading_rms_deg = 0.0;           // RMS of the believed heading less the true one (yaw from north)
+  /// The position error's RMS over the epochs of the first and of the second
+  /// half of the path travelled: whether the error grows with distance.
+  double position_ate_rms_first_half_m = 0.0;
+  double position_ate_rms_second_half_m = 0.0;
   /// Normalised estimation error squared, eᵀ·P⁻¹·e, of the position, the
   /// velocity and the attitude: 3 on average for a consistent filter, inside
   /// χ²(3)'s two-sided 95 % band [0.216, 9.348] in 95 % of the epochs
@@ -81,9 +86,9 @@ class NavigationEvaluator {
     double Add(const Eigen::Vector3d& e, const Eigen::Matrix3d& P);
     Nees Mean() const;
   };
-  /// Roll and pitch errors summed over a metre of path.
-  struct TiltBin {
-    double roll_sq = 0.0, pitch_sq = 0.0;
+  /// Roll, pitch and position errors summed over a metre of path.
+  struct PathBin {
+    double roll_sq = 0.0, pitch_sq = 0.0, position_sq = 0.0;
     std::size_t epochs = 0;
   };
   /// The poses a relative pose error compares, every kRpeStep_m of path.
@@ -100,18 +105,20 @@ class NavigationEvaluator {
   void Score(const ScoredEstimate& e);
   /// `e_B`: the attitude error as a rotation vector about B's axes (x roll, y pitch).
   void ScorePath(const Eigen::Isometry3d& X_true, const Eigen::Isometry3d& X_estimate, const Eigen::Vector3d& e_B);
+  /// The bins of the path's first (or second) half, summed.
+  PathBin Half(bool second) const;
 
   std::optional<vehicles::Trajectory> truth_;
   std::deque<ScoredEstimate> pending_;
   std::size_t epochs_ = 0;
-  double position_sq_ = 0.0, vertical_sq_ = 0.0, attitude_sq_ = 0.0;
+  double position_sq_ = 0.0, vertical_sq_ = 0.0, attitude_sq_ = 0.0, heading_sq_ = 0.0;
   NeesSum position_nees_, velocity_nees_, attitude_nees_;
   EpochSink epoch_sink_;
   Eigen::Vector3d last_error_N_ = Eigen::Vector3d::Zero();
   double last_horizontal_sigma_ = 0.0;
   double path_m_ = 0.0;  // along the true positions scored
   std::optional<Eigen::Vector3d> last_true_p_;
-  std::vector<TiltBin> tilt_bins_;
+  std::vector<PathBin> path_bins_;
   std::deque<PathSample> path_;
   RpeSum rpe_[2] = {{10.0}, {100.0}};
 };

@@ -61,6 +61,8 @@ estimation::StackConfig StackConfigFor(const World& w, std::size_t v) {
   s.ground_vehicle = m.mission->is_ugv();
   for (const LaserInstance& l : m.lasers) s.lasers.push_back({l.mount.geometry(), l.cloud_echoes});
   s.laser_odometry = c.navigation->laser_odometry;
+  s.prior_matching = c.navigation->prior_matching;
+  if (s.prior_matching) s.prior = w.prior_N;
   if (m.wheel_encoders) {
     s.wheels = comm::WheelOdometryGeometry{std::get<vehicles::UgvParams>(m.mission->params).wheel_radius_m,
                                            m.wheel_encoders->counts_per_revolution};
@@ -120,6 +122,28 @@ OnboardNavigation::OnboardNavigation(const World& w, std::size_t v, const std::s
                  "normal_rms_5,normal_rms_6,travelled_m,nis,fused,status\n");
     stack_->SetSweepSink([this](const estimation::SweepFix& fix) { WriteSweep(fix); });
   }
+  if (!out.empty() && config.prior_matching) {
+    prior_path_ = out + "/estimates/" + name + "_prior.csv";
+    prior_ = CreateOutputFile(prior_path_);
+    std::fprintf(prior_.get(),
+                 "stamp_s,cells,coarse_north_m,coarse_east_m,partners,iterations,converged,rms_m,constrained,"
+                 "d_north_m,d_east_m,d_yaw_deg,sigma_north_m,sigma_east_m,sigma_yaw_deg,nis,fused,status\n");
+    stack_->SetPriorSink([this](const estimation::PriorFix& fix) { WritePriorFix(fix); });
+  }
+}
+
+void OnboardNavigation::WritePriorFix(const estimation::PriorFix& f) {
+  const estimation::Registration& r = f.registration;
+  std::fprintf(prior_.get(), "%.9f,%d,%.3f,%.3f,%d,%d,%d,%.6f,%d", core::ToSeconds(f.stamp), f.cells, f.coarse_m.x(), f.coarse_m.y(),
+               r.partners, r.iterations, r.converged ? 1 : 0, r.rms_m, static_cast<int>(f.basis.cols()));
+  // The fix's change to the placed pose (north, east, yaw), and the σ of the fused combinations along each.
+  const Eigen::Vector3d d = f.X_NB_measured.translation() - f.X_NB_placed.translation();
+  const double yaw = core::YawPitchRollFromRotation(f.X_NB_measured.linear() * f.X_NB_placed.linear().transpose())[0];
+  const bool fix = f.basis.cols() > 0;
+  std::fprintf(prior_.get(), ",%.6f,%.6f,%.6f", fix ? d.x() : 0.0, fix ? d.y() : 0.0, fix ? core::RadToDeg(yaw) : 0.0);
+  const Eigen::MatrixXd P = fix ? Eigen::MatrixXd(f.basis * f.covariance * f.basis.transpose()) : Eigen::MatrixXd::Zero(6, 6);
+  std::fprintf(prior_.get(), ",%.6f,%.6f,%.6f", std::sqrt(P(0, 0)), std::sqrt(P(1, 1)), core::RadToDeg(std::sqrt(P(5, 5))));
+  std::fprintf(prior_.get(), ",%.6g,%d,\"%s\"\n", f.nis, f.fused ? 1 : 0, f.status.c_str());
 }
 
 void OnboardNavigation::WriteSweep(const estimation::SweepFix& f) {
@@ -184,6 +208,7 @@ void OnboardNavigation::Close() {
   CloseOutputFile(csv_, csv_path_);
   CloseOutputFile(nees_, nees_path_);
   CloseOutputFile(sweeps_, sweeps_path_);
+  CloseOutputFile(prior_, prior_path_);
 }
 
 }  // namespace marssim::app

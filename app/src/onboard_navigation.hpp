@@ -64,9 +64,11 @@ class OnboardNavigation {
   Eigen::Matrix3d C_BU_;  // the IMU's mount
   std::optional<estimation::NavigationSolution> latest_;
   std::optional<TumWriter> tum_;
-  std::string csv_path_, nees_path_, sweeps_path_;
+  std::string csv_path_, nees_path_, sweeps_path_, prior_path_;
   OutputFile csv_{nullptr, &std::fclose}, nees_{nullptr, &std::fclose}, sweeps_{nullptr, &std::fclose};
+  OutputFile prior_{nullptr, &std::fclose};
   void WriteSweep(const estimation::SweepFix& fix);
+  void WritePriorFix(const estimation::PriorFix& fix);
   NavigationEvaluator evaluator_;
   std::vector<estimation::PlacedScan> placed_;
   std::unique_ptr<estimation::OnboardStack> stack_;

@@ -40,6 +40,22 @@ terrain::ProceduralDetail LoadDetail(const YamlReader& r) {
   return d;
 }
 
+PriorConfig LoadPrior(const YamlReader& r) {
+  PriorConfig p;
+  if (r.Has("dem")) {
+    p.dem_path = Resolve(r, "dem");
+    p.band = static_cast<int>(r.Integer("band", 1, 1, 1000));
+    if (r.Has("post_m")) r.Fail("post_m", "a DEM prior has its own posts (post_m is for a prior derived from the terrain)");
+  } else {
+    p.post_m = r.Real("post_m", p.post_m, 0.05, 1000.0);
+  }
+  p.vertical_sigma_m = r.Real("vertical_sigma_m", p.vertical_sigma_m, 0.0, 100.0);
+  const auto m = r.Reals("misregistration_m", {0.0, 0.0}, -1e4, 1e4);
+  p.misregistration_m = Eigen::Vector2d(m[0], m[1]);
+  r.Finish();
+  return p;
+}
+
 /// `material` (a named reflectance) and `reflectance` (a value that overrides it).
 double LoadReflectance(const YamlReader& r, const std::string& default_material) {
   const std::string material = r.Choice("material", default_material, terrain::MaterialNames());
@@ -164,6 +180,7 @@ SceneConfig ReadScene(const YamlReader& r, const std::string& path) {
   s.truth_rate_hz = r.Real("truth_rate_hz", s.truth_rate_hz, 1, 10000);
   s.physics_rate_hz = r.Real("physics_rate_hz", s.physics_rate_hz, 100, 10000);
   s.terrain = LoadTerrain(r.Map("terrain"));
+  if (r.Has("prior")) s.prior = LoadPrior(r.Map("prior"));
   for (const auto& m : r.Sequence("meshes", true)) s.meshes.push_back(LoadMesh(m));
   for (const auto& v : r.Sequence("vehicles")) s.vehicles.push_back(LoadVehicle(v, s.duration_s));
   if (r.Has("dust")) ApplyDust(r.Map("dust"), &s);
@@ -201,6 +218,9 @@ SceneConfig ReadScene(const YamlReader& r, const std::string& path) {
       if (n == v.name) throw core::InputError(path + ": two vehicles are named '" + v.name + "'");
     }
     names.push_back(v.name);
+    if (v.navigation && v.navigation->prior_matching && !s.prior) {
+      throw core::InputError(path + ": vehicle '" + v.name + "': key 'navigation.prior_matching' needs the scene's 'prior' map");
+    }
   }
   return s;
 }
@@ -212,7 +232,7 @@ std::vector<std::string> SceneWarnings(const SceneConfig& scene) {
   for (const VehicleConfig& v : scene.vehicles) {
     // A UGV's wheel encoders give it a forward speed; nothing yet aids a UAV's
     // horizontal position (laser odometry comes with the SLAM issue).
-    if (!v.navigation || (v.kind == "ugv" && v.wheel_encoders)) continue;
+    if (!v.navigation || (v.kind == "ugv" && v.wheel_encoders) || v.navigation->prior_matching) continue;
     const std::string unaided = scene.file + ": vehicle '" + v.name + "' is navigated by an estimate that nothing aids " +
                                 "horizontally (" + (v.kind == "uav" ? "a UAV" : "a UGV without wheel_encoders") +
                                 "), which drifts as free inertial navigation does: ";

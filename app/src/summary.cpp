@@ -62,6 +62,9 @@ nlohmann::ordered_json NavigationJson(const NavigationFigures& f) {
   j["final_horizontal_sigma_m"] = f.final_horizontal_sigma_m;
   j["final_error_percent_of_distance"] = f.final_error_percent_of_distance;
   j["position_ate_rms_m"] = f.position_ate_rms_m;
+  j["position_ate_rms_first_half_m"] = f.position_ate_rms_first_half_m;
+  j["position_ate_rms_second_half_m"] = f.position_ate_rms_second_half_m;
+  j["heading_rms_deg"] = f.heading_rms_deg;
   j["vertical_rms_m"] = f.vertical_rms_m;
   j["attitude_rms_deg"] = f.attitude_rms_deg;
   for (const auto& [name, nees] : {std::pair{"position", f.position_nees}, std::pair{"velocity", f.velocity_nees},

@@ -118,6 +118,15 @@ sensors::WheelEncoderConfig LoadWheelEncoders(const YamlReader& r) {
   return c;
 }
 
+/// The registration keys laser odometry and prior matching share (docs/scene-format.md).
+void LoadRegistrationKeys(const YamlReader& r, estimation::RegistrationConfig* c) {
+  using R = estimation::RegistrationConfig;
+  c->kernel_m = r.Real("kernel_m", c->kernel_m, R::kPositive);
+  c->range_sigma_m = r.Real("range_sigma_m", c->range_sigma_m, R::kPositive);
+  c->min_normal_rms = r.Real("min_normal_rms", c->min_normal_rms, R::kNormalRms);
+  c->plane_bias_m = r.Real("plane_bias_m", c->plane_bias_m, R::kBias);
+}
+
 estimation::LaserOdometryConfig LoadLaserOdometry(const YamlReader& r) {
   estimation::LaserOdometryConfig c;
   using L = estimation::LaserOdometryConfig;
@@ -133,11 +142,26 @@ estimation::LaserOdometryConfig LoadLaserOdometry(const YamlReader& r) {
   c.map.max_points_per_voxel = static_cast<int>(r.Integer("max_points_per_voxel", c.map.max_points_per_voxel, static_cast<std::int64_t>(M::kMaxPoints.min), static_cast<std::int64_t>(M::kMaxPoints.max)));
   c.map.max_distance_m = r.Real("max_distance_m", c.map.max_distance_m, M::kMaxDistance);
   c.registration.max_iterations = static_cast<int>(r.Integer("max_iterations", c.registration.max_iterations, static_cast<std::int64_t>(R::kIterations.min), static_cast<std::int64_t>(R::kIterations.max)));
-  c.registration.kernel_m = r.Real("kernel_m", c.registration.kernel_m, R::kPositive);
-  c.registration.range_sigma_m = r.Real("range_sigma_m", c.registration.range_sigma_m, R::kPositive);
-  c.registration.min_normal_rms = r.Real("min_normal_rms", c.registration.min_normal_rms, R::kNormalRms);
+  LoadRegistrationKeys(r, &c.registration);
   c.registration.covariance_inflation = r.Real("covariance_inflation", c.registration.covariance_inflation, R::kInflation);
-  c.registration.plane_bias_m = r.Real("plane_bias_m", c.registration.plane_bias_m, R::kBias);
+  r.Finish();
+  return c;
+}
+
+estimation::PriorMatchingConfig LoadPriorMatching(const YamlReader& r) {
+  estimation::PriorMatchingConfig c;
+  using P = estimation::PriorMatchingConfig;
+  auto count = [&](const char* key, int fallback, core::Interval range) {
+    return static_cast<int>(r.Integer(key, fallback, static_cast<std::int64_t>(range.min), static_cast<std::int64_t>(range.max)));
+  };
+  c.window_s = r.Real("window_s", c.window_s, P::kWindow);
+  c.min_points_per_cell = count("min_points_per_cell", c.min_points_per_cell, P::kPoints);
+  c.min_cells = count("min_cells", c.min_cells, P::kCells);
+  c.search_sigmas = r.Real("search_sigmas", c.search_sigmas, P::kSigmas);
+  c.max_search_m = r.Real("max_search_m", c.max_search_m, P::kSearch);
+  c.horizontal_sigma_m = r.Real("horizontal_sigma_m", c.horizontal_sigma_m, P::kHorizontal);
+  c.gate_probability = r.Real("gate_probability", c.gate_probability, P::kGate);
+  LoadRegistrationKeys(r, &c.registration);
   r.Finish();
   return c;
 }
@@ -155,6 +179,7 @@ NavigationSceneConfig LoadNavigation(const YamlReader& r, double duration_s) {
   c.position_sigma_m = r.Real("position_sigma_m", c.position_sigma_m, 0.0, 1e4);
   c.heading_sigma_deg = r.Real("heading_sigma_deg", c.heading_sigma_deg, 0.0, 180.0);
   if (r.Has("laser_odometry")) c.laser_odometry = LoadLaserOdometry(r.Map("laser_odometry"));
+  if (r.Has("prior_matching")) c.prior_matching = LoadPriorMatching(r.Map("prior_matching"));
   r.Finish();
   return c;
 }

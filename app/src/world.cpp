@@ -1,5 +1,7 @@
 #include "marssim/app/world.hpp"
 
+#include "orbital_prior.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -259,6 +261,10 @@ World BuildWorld(const SceneConfig& config, const StartupProgress& progress) {
   if (const auto lat = LatitudeOf(w.grid->georef().crs_wkt, w.frame.origin_M())) {
     w.latitude_rad = *lat;
     w.latitude_known = true;
+  }
+  if (config.prior) {
+    w.prior_M = std::make_unique<terrain::HeightGrid>(BuildPrior(config, *w.grid));
+    w.prior_N = std::make_shared<const estimation::ElevationPrior>(PriorInNav(*w.prior_M, w.frame, config.prior->vertical_sigma_m));
   }
   for (const MeshConfig& m : config.meshes) {
     const double ground = GroundOrThrow(*w.grid, m.east_m, m.north_m, "mesh '" + m.name + "'");

@@ -95,30 +95,50 @@ double BodyPosition(NavigationFilter& f, const ImuMounting& m, const Eigen::Vect
   return f.Update(p_OB_N - X_NB.translation(), H, cov);
 }
 
-double MapRegistration(NavigationFilter& f, const ImuMounting& m, const Eigen::Isometry3d& X_KB_measured,
-                       const Eigen::Vector3d& c, const Eigen::Matrix<double, 6, Eigen::Dynamic>& basis,
-                       const Eigen::MatrixXd& covariance, double gate) {
+namespace {
+
+/// A registration's measured body pose in a frame F (K, or N itself), X_FB,
+/// in the combinations z = basisᵀ·δ about c; `anchored`: F is the map's frame
+/// K, whose own error ζ the measurement sees with the opposite sign.
+double PoseRegistration(NavigationFilter& f, const ImuMounting& m, const Eigen::Isometry3d& X_FB_measured,
+                        const Eigen::Isometry3d& X_FN, const Eigen::Vector3d& c,
+                        const Eigen::Matrix<double, 6, Eigen::Dynamic>& basis, const Eigen::MatrixXd& covariance,
+                        double gate, bool anchored) {
   using Matrix6 = Eigen::Matrix<double, 6, 6>;
-  const Eigen::Isometry3d X_KN = f.X_NK().inverse();
-  const Eigen::Isometry3d X_KB = X_KN * BodyPose(f, m);
-  // The measured pose's left difference from the predicted one, in K about
-  // its origin, Δ = X_KB,measured·X̂_KB⁻¹ ≈ (I + [φ×], ρ), taken to the
+  const Eigen::Isometry3d X_FB = X_FN * BodyPose(f, m);
+  // The measured pose's left difference from the predicted one, in F about
+  // its origin, Δ = X_FB,measured·X̂_FB⁻¹ ≈ (I + [φ×], ρ), taken to the
   // registration's δ about c: Δ(p) = p + φ×(p − c) + (ρ + φ×c).
-  const Eigen::Isometry3d D = X_KB_measured * X_KB.inverse();
+  const Eigen::Isometry3d D = X_FB_measured * X_FB.inverse();
   const Eigen::Vector3d phi = RotationVector(D.linear());
   Eigen::Matrix<double, 6, 1> delta;
   delta << D.translation() + phi.cross(c), phi;
   Matrix6 M_c = Matrix6::Identity();  // [ρ; φ] → δ about c
   M_c.block<3, 3>(0, 3) = -Skew(c);
-  // [ρ; φ] in K from [ξ_p; ψ_N] in N: the adjoint of X̂_KN, [[R, [p×]·R], [0, R]].
+  // [ρ; φ] in F from [ξ_p; ψ_N] in N: the adjoint of X̂_FN, [[R, [p×]·R], [0, R]].
   Matrix6 Ad = Matrix6::Zero();
-  Ad.block<3, 3>(0, 0) = Ad.block<3, 3>(3, 3) = X_KN.linear();
-  Ad.block<3, 3>(0, 3) = Skew(X_KN.translation()) * X_KN.linear();
+  Ad.block<3, 3>(0, 0) = Ad.block<3, 3>(3, 3) = X_FN.linear();
+  Ad.block<3, 3>(0, 3) = Skew(X_FN.translation()) * X_FN.linear();
   const Eigen::MatrixXd H_pose = basis.transpose() * M_c * Ad;
   Matrix H = Jacobian(static_cast<int>(basis.cols()));
   H.middleCols<3>(F::kPosition) = H_pose.leftCols<3>();
   H.middleCols<3>(F::kAttitude) = H_pose.rightCols<3>();
-  return f.UpdateInvariant(basis.transpose() * delta, H, -H_pose, covariance, gate);
+  const Eigen::MatrixXd H_anchor = anchored ? Eigen::MatrixXd(-H_pose) : Eigen::MatrixXd::Zero(basis.cols(), 6);
+  return f.UpdateInvariant(basis.transpose() * delta, H, H_anchor, covariance, gate);
+}
+
+}  // namespace
+
+double MapRegistration(NavigationFilter& f, const ImuMounting& m, const Eigen::Isometry3d& X_KB_measured,
+                       const Eigen::Vector3d& c, const Eigen::Matrix<double, 6, Eigen::Dynamic>& basis,
+                       const Eigen::MatrixXd& covariance, double gate) {
+  return PoseRegistration(f, m, X_KB_measured, f.X_NK().inverse(), c, basis, covariance, gate, true);
+}
+
+double PriorRegistration(NavigationFilter& f, const ImuMounting& m, const Eigen::Isometry3d& X_NB_measured,
+                         const Eigen::Vector3d& c, const Eigen::Matrix<double, 6, Eigen::Dynamic>& basis,
+                         const Eigen::MatrixXd& covariance, double gate) {
+  return PoseRegistration(f, m, X_NB_measured, Eigen::Isometry3d::Identity(), c, basis, covariance, gate, false);
 }
 
 }  // namespace marssim::estimation

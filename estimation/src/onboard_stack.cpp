@@ -64,6 +64,12 @@ void StackConfig::Validate() const {
     Require(!lasers.empty(), "laser odometry on a vehicle without a laser");
     laser_odometry->Validate();
   }
+  if (prior_matching) {
+    Require(!lasers.empty(), "prior matching on a vehicle without a laser");
+    Require(prior != nullptr, "prior matching without a prior map");
+    prior_matching->Validate();
+    prior->Validate();
+  }
 }
 
 OnboardStack::OnboardStack(const StackConfig& config, SolutionSink on_solution, ScanPlacer::Sink on_scan)
@@ -72,7 +78,8 @@ OnboardStack::OnboardStack(const StackConfig& config, SolutionSink on_solution, 
       on_solution_(std::move(on_solution)) {
   on_scan_ = std::move(on_scan);
   if (config_.laser_odometry) odometry_.emplace(*config_.laser_odometry);
-  if (on_scan_ || odometry_) placer_.emplace(config.lasers, [this](PlacedScan&& p) { OnPlaced(std::move(p)); });
+  if (config_.prior_matching) prior_matcher_.emplace(*config_.prior_matching, config_.prior);
+  if (on_scan_ || odometry_ || prior_matcher_) placer_.emplace(config.lasers, [this](PlacedScan&& p) { OnPlaced(std::move(p)); });
 }
 
 void OnboardStack::OnPlaced(PlacedScan&& scan) {
@@ -84,7 +91,28 @@ void OnboardStack::OnPlaced(PlacedScan&& scan) {
       if (on_sweep_) on_sweep_(*fix);
     }
   }
+  if (prior_matcher_) {
+    // The search spans the filter's horizontal uncertainty.
+    const double sigma = fusion_ ? std::sqrt(fusion_->filter().covariance().block<2, 2>(0, 0).diagonal().maxCoeff())
+                                 : config_.uncertainty.position_m.head<2>().maxCoeff();
+    if (std::optional<PriorFix> fix = prior_matcher_->AddScan(scan, sigma)) {
+      FusePrior(*fix);
+      if (on_prior_) on_prior_(*fix);
+    }
+  }
   if (on_scan_) on_scan_(std::move(scan));
+}
+
+void OnboardStack::FusePrior(PriorFix& fix) {
+  if (!fusion_ || fix.basis.cols() == 0) return;
+  const ImuMounting mounting = config_.mounting;
+  const double gate = core::ChiSquareQuantile(config_.prior_matching->gate_probability, static_cast<int>(fix.basis.cols()));
+  const auto nis = std::make_shared<double>(std::numeric_limits<double>::quiet_NaN());
+  const bool on_time = fusion_->Measure(fix.stamp, [=, X = fix.X_NB_measured, c = fix.center, B = fix.basis, C = fix.covariance](NavigationFilter& f) {
+    *nis = PriorRegistration(f, mounting, X, c, B, C, gate);
+  });
+  fix.nis = *nis;
+  fix.fused = on_time && *nis <= gate;
 }
 
 void OnboardStack::Fuse(SweepFix& fix) {

@@ -18,13 +18,15 @@ struct NormalEquations {
   Matrix6 H = Matrix6::Zero();       // Σ w·J̃ᵀJ̃, w = kernel/σ²
   Vector6 g = Vector6::Zero();       // Σ w·J̃ᵀr
   Matrix6 A = Matrix6::Zero();       // Σ J̃ᵀJ̃ / partners: the mean squared normal component
+  /// What the target's random tilts of its normals add to A.
+  Matrix6 A_noise = Matrix6::Zero();
   double chi2 = 0.0;                 // Σ w·r²
   double inlier_r2 = 0.0;            // Σ r² of the inliers, |r| ≤ 3·kernel
   int inliers = 0;
   int partners = 0;
 };
 
-NormalEquations Linearise(const SurfaceMap& map, const std::vector<Eigen::Vector3d>& sweep, const Eigen::Vector3d& c,
+NormalEquations Linearise(const SurfaceModel& map, const std::vector<Eigen::Vector3d>& sweep, const Eigen::Vector3d& c,
                           const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const RegistrationConfig& cfg) {
   NormalEquations e;
   const double k2 = cfg.kernel_m * cfg.kernel_m;
@@ -45,6 +47,10 @@ NormalEquations Linearise(const SurfaceMap& map, const std::vector<Eigen::Vector
     // Unweighted: what the scene's shape constrains, not how well it is
     // aligned yet (the kernel would hide a wall the sweep is still 30 cm off).
     e.A.noalias() += J * J.transpose();
+    Eigen::Matrix<double, 6, 2> tilt;  // J's change for a tilt of n along N's x and along its y
+    tilt << Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), lever.cross(Eigen::Vector3d::UnitX()) / cfg.lever_m,
+        lever.cross(Eigen::Vector3d::UnitY()) / cfg.lever_m;
+    e.A_noise.noalias() += tilt * cfg.target_tilt_covariance * tilt.transpose();
     e.chi2 += w * r * r;
     if (std::abs(r) <= 3.0 * cfg.kernel_m) {
       e.inlier_r2 += r * r;
@@ -52,7 +58,10 @@ NormalEquations Linearise(const SurfaceMap& map, const std::vector<Eigen::Vector
     }
     ++e.partners;
   }
-  if (e.partners > 0) e.A /= e.partners;
+  if (e.partners > 0) {
+    e.A /= e.partners;
+    e.A_noise /= e.partners;
+  }
   return e;
 }
 
@@ -75,6 +84,11 @@ void RegistrationConfig::Validate() const {
   core::RequireInside("registration", "min_partners", min_partners, kPartners);
   core::RequireInside("registration", "covariance_inflation", covariance_inflation, kInflation);
   core::RequireInside("registration", "plane_bias_m", plane_bias_m, kBias);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> tilt(target_tilt_covariance);
+  if (!target_tilt_covariance.allFinite() || !target_tilt_covariance.isApprox(target_tilt_covariance.transpose()) ||
+      tilt.eigenvalues().minCoeff() < 0.0) {
+    throw core::InputError("registration: target_tilt_covariance must be a symmetric, positive semi-definite 2 x 2");
+  }
 }
 
 std::string Registration::Status() const {
@@ -91,7 +105,7 @@ std::string Registration::Status() const {
   return "degenerate: free " + (names.empty() ? std::string("combinations of axes") : names);
 }
 
-Registration RegisterSweep(const SurfaceMap& map, const std::vector<Eigen::Vector3d>& sweep, const Eigen::Vector3d& c,
+Registration RegisterSweep(const SurfaceModel& map, const std::vector<Eigen::Vector3d>& sweep, const Eigen::Vector3d& c,
                            const RegistrationConfig& cfg) {
   cfg.Validate();
   Registration out;
@@ -99,12 +113,15 @@ Registration RegisterSweep(const SurfaceMap& map, const std::vector<Eigen::Vecto
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
   Eigen::Matrix<double, 6, Eigen::Dynamic> V;  // the constrained eigenvectors, scaled space
   NormalEquations e;
+  Vector6 noise_ms = Vector6::Zero();  // the target noise's mean square along each direction
   for (out.iterations = 0; out.iterations < cfg.max_iterations; ++out.iterations) {
     e = Linearise(map, sweep, c, R, t, cfg);
     if (e.partners < cfg.min_partners) break;
-    const Eigen::SelfAdjointEigenSolver<Matrix6> eig(e.A);
+    // The constraint is what the scene's shape gives, less what the target's noise adds.
+    const Eigen::SelfAdjointEigenSolver<Matrix6> eig(e.A - e.A_noise);
     out.normal_rms = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();
     out.directions = eig.eigenvectors();
+    noise_ms = (out.directions.transpose() * e.A_noise * out.directions).diagonal();
     int free = 0;
     while (free < Registration::kDims && out.normal_rms(free) < cfg.min_normal_rms) ++free;
     V = out.directions.rightCols(Registration::kDims - free);
@@ -135,6 +152,10 @@ Registration RegisterSweep(const SurfaceMap& map, const std::vector<Eigen::Vecto
   const double reduced_chi2 = std::max(1.0, e.chi2 / dof);
   out.covariance = (V.transpose() * e.H * V).inverse() * reduced_chi2 * cfg.covariance_inflation;
   const Eigen::VectorXd nu = out.normal_rms.tail(V.cols());
+  // What the target's noise added to the Hessian was no information: (ν² + noise²)/ν² along each direction.
+  const Eigen::VectorXd noise2 = noise_ms.tail(V.cols());
+  const Eigen::VectorXd grow = ((nu.array().square() + noise2.array()) / nu.array().square()).sqrt();
+  out.covariance = grow.asDiagonal() * out.covariance * grow.asDiagonal();
   out.covariance.diagonal() += (cfg.plane_bias_m * nu.cwiseInverse()).cwiseAbs2();
   return out;
 }

@@ -146,6 +146,20 @@ std::vector<BadInput> Catalogue() {
       {"ScanMissingDem", {"scan", "--dem", "{D}/none.tif", "--pose", "1,2,3,0,0,0"}, {}, "none.tif"},
       {"ScanOutIntoMissingFolder", {"scan", "--dem", "{D}/p.tif", "--pose", "10417002,749002,-2990,0,0,0", "--out",
                                     "{D}/no/such/scan.csv"}, {{"p.tif", tiff}}, "scan.csv"},
+      SceneWith("PriorNotCoveringTheVehicles", "prior: {dem: small.asc}\n", "waypoint 0 at east 10, north 10 m falls outside",
+                {{"small.asc", "ncols 3\nnrows 3\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3\n4 5 6\n7 8 9\n"}}),
+      SceneWith("PriorInAnotherCrs", "prior: {dem: utm.asc}\n", "is in CRS 'WGS 84 / UTM zone 32N', the terrain in",
+                {{"utm.asc", "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 20\n1 2\n3 4\n"},
+                 {"utm.prj", "PROJCS[\"WGS 84 / UTM zone 32N\",GEOGCS[\"WGS 84\",DATUM[\"WGS_1984\",SPHEROID[\"WGS 84\",6378137,"
+                             "298.257223563]],PRIMEM[\"Greenwich\",0],UNIT[\"degree\",0.0174532925199433]],"
+                             "PROJECTION[\"Transverse_Mercator\"],PARAMETER[\"latitude_of_origin\",0],PARAMETER[\"central_meridian\",9],"
+                             "PARAMETER[\"scale_factor\",0.9996],PARAMETER[\"false_easting\",500000],"
+                             "PARAMETER[\"false_northing\",0],UNIT[\"metre\",1]]"}}),
+      SceneWith("PriorWithNoValidPost", "prior: {dem: holes.asc}\n", "no valid post",
+                {{"holes.asc", "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 20\nNODATA_value -9999\n-9999 -9999\n-9999 -9999\n"}}),
+      SceneWith("PriorDemWithPostSpacing", "prior: {dem: holes.asc, post_m: 1}\n", "prior.post_m"),
+      SceneWith("PriorMisregisteredOffTheTerrain", "prior: {misregistration_m: [100, 0]}\n", "leaves the terrain"),
+      SceneWith("PriorUnknownKey", "prior: {post: 1}\n", "prior.post"),
       {"TerrainInfoMissingFile", {"terrain", "info", "{D}/none.tif"}, {}, "none.tif"},
       {"TerrainInfoTextFile", {"terrain", "info", "{D}/notes.tif"}, {{"notes.tif", "just some notes\n"}}, "notes.tif"},
       {"TerrainInfoEmptyFile", {"terrain", "info", "{D}/empty.cub"}, {{"empty.cub", ""}}, "empty.cub"},

@@ -9,48 +9,36 @@
 
 #include "marssim/app/runner.hpp"
 #include "marssim/app/scene_config.hpp"
+#include "fix_log.hpp"
 #include "test_support.hpp"
 
 namespace marssim::app {
 namespace {
 
 using marssim::testing::ReadFile;
+using marssim::testing::ShortenedScene;
 using marssim::testing::TempDir;
 
-/// The status column of each sweep of a run's estimates/<v>_sweeps.csv, and the fused column.
+/// The statuses of a run's estimates/<v>_sweeps.csv and how many were fused.
 struct SweepLog {
   std::map<std::string, int> statuses;
   int fused = 0, rows = 0;
 };
 SweepLog ReadSweeps(const std::string& path) {
   SweepLog log;
-  const std::string text = ReadFile(path);
-  std::size_t line_start = text.find('\n') + 1;  // past the header
-  while (line_start < text.size()) {
-    const std::size_t end = text.find('\n', line_start);
-    const std::string line = text.substr(line_start, end - line_start);
-    const std::size_t quote = line.find('"');
-    log.statuses[line.substr(quote + 1, line.size() - quote - 2)]++;
-    const std::size_t fused_comma = line.rfind(',', quote - 2);
-    log.fused += line[fused_comma + 1] == '1';
+  for (const marssim::testing::FixRow& r : marssim::testing::ReadFixLog(path)) {
+    log.statuses[r.status]++;
+    log.fused += r.fused;
     ++log.rows;
-    line_start = end + 1;
   }
   return log;
-}
-
-/// The first `seconds` of a scene from scenes/.
-World Shortened(const std::string& scene, double seconds) {
-  SceneConfig config = LoadScene(marssim::testing::SourceDir() + "/scenes/" + scene);
-  config.duration_s = seconds;
-  return BuildWorld(config);
 }
 
 }  // namespace
 
 TEST(LaserOdometryRun, OnABarePlainEverySweepLeavesXYAndYawFree) {
   TempDir dir;
-  Simulation(Shortened("plain_degenerate.yaml", 40.0), dir / "run", false).WriteOutputs();
+  Simulation(ShortenedScene("plain_degenerate.yaml", 40.0), dir / "run", false).WriteOutputs();
   SweepLog log = ReadSweeps(dir / "run/estimates/ugv_sweeps.csv");
   ASSERT_GT(log.rows, 15);
   EXPECT_EQ(log.statuses["first"], 1);
@@ -63,7 +51,7 @@ TEST(LaserOdometryRun, OnABarePlainEverySweepLeavesXYAndYawFree) {
 
 TEST(LaserOdometryRun, BesideOneCanyonWallOnlyTheAlongWallDirectionIsFree) {
   TempDir dir;
-  Simulation(Shortened("canyon_wall.yaml", 40.0), dir / "run", false).WriteOutputs();
+  Simulation(ShortenedScene("canyon_wall.yaml", 40.0), dir / "run", false).WriteOutputs();
   SweepLog log = ReadSweeps(dir / "run/estimates/ugv_sweeps.csv");
   ASSERT_GT(log.rows, 12);
   EXPECT_GE(log.statuses["degenerate: free x"], log.rows - 2);  // N's x: north, along the wall
@@ -72,7 +60,7 @@ TEST(LaserOdometryRun, BesideOneCanyonWallOnlyTheAlongWallDirectionIsFree) {
 
 TEST(LaserOdometryRun, TheSameOnOneThreadOrTwo) {
   TempDir dir;
-  const World w = Shortened("plain_degenerate.yaml", 20.0);
+  const World w = ShortenedScene("plain_degenerate.yaml", 20.0);
   for (const char* threads : {"1", "2"}) {
     setenv("MARSSIM_THREADS", threads, 1);
     Simulation(w, dir / threads, false).WriteOutputs();

@@ -118,6 +118,19 @@ TEST(NavigationEvaluator, TheTiltIsScoredOverTheSecondHalfOfThePath) {
   EXPECT_NEAR(f.rpe_10m_rms_m, 10.05 * std::sin(core::DegToRad(0.2)), 1e-3);
 }
 
+// 0.3 m east over the first half of the path, 0.6 m over the second, turned 0.5° to the east of north.
+TEST(NavigationEvaluator, TheHalvesPositionErrorsAndTheHeadingAreScored) {
+  const NavigationFigures f = ScoreStraightPath([](double t) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(t, t < 100.0 ? 0.3 : 0.6, 0.0);
+    X.linear() = Eigen::AngleAxisd(core::DegToRad(0.5), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    return X;
+  });
+  EXPECT_NEAR(f.position_ate_rms_first_half_m, 0.3, 1e-6);
+  EXPECT_NEAR(f.position_ate_rms_second_half_m, 0.6, 1e-6);
+  EXPECT_NEAR(f.heading_rms_deg, 0.5, 1e-6);
+}
+
 // Believed 1 % longer: every segment's motion 1 % too long.
 TEST(NavigationEvaluator, TheRelativeErrorOfEachSegmentIsItsMotionsError) {
   const NavigationFigures f = ScoreStraightPath([](double t) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "marssim/core/error.hpp"
+#include "marssim/estimation/prior_map.hpp"
 #include "surface_sampling.hpp"
 
 namespace marssim::estimation {
@@ -170,6 +171,36 @@ TEST(ScanRegistration, RefusesABadConfigNamingTheKey) {
   } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("kernel_m"), std::string::npos) << e.what();
   }
+}
+
+// A flat elevation grid with 5 cm of noise per post: its triangles tilt at
+// random (0.07 RMS per axis, 0.087 along north-east, where a triangle's two slopes share a post), which the normals' RMS reads as x and y
+// constraint unless the target's noise is taken out of it. What is taken out
+// is the noise's expectation; its sampling spread over these 961 points
+// (about 0.03 in RMS) stays below the threshold of 0.05. One linearisation, at
+// the points as given: iterating would move them to where the noise fits best.
+TEST(ScanRegistration, ANoisyFlatTargetConstrainsNothingHorizontallyOnceItsNoiseIsTakenOut) {
+  ElevationPrior grid;
+  grid.columns = grid.rows = 41;
+  grid.north0_m = grid.east0_m = -20.0;
+  grid.vertical_sigma_m = 0.05;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, grid.vertical_sigma_m);
+  for (int k = 0; k < grid.columns * grid.rows; ++k) grid.height_m.push_back(static_cast<float>(noise(rng)));
+  const PriorSurface target(grid);
+  std::vector<Eigen::Vector3d> points;
+  for (int j = -15; j <= 15; ++j) {
+    for (int i = -15; i <= 15; ++i) points.emplace_back(j + 0.5, i + 0.5, 0.0);
+  }
+  RegistrationConfig config;
+  config.min_normal_rms = 0.05;
+  config.max_iterations = 1;
+  EXPECT_GT(RegisterSweep(target, points, Eigen::Vector3d::Zero(), config).constrained(), 3);
+  config.target_tilt_covariance << 2.0, 1.0, 1.0, 2.0;
+  config.target_tilt_covariance *= grid.vertical_sigma_m * grid.vertical_sigma_m;
+  const Registration r = RegisterSweep(target, points, Eigen::Vector3d::Zero(), config);
+  EXPECT_EQ(r.constrained(), 3) << r.Status();  // height, roll and pitch
+  EXPECT_EQ(r.Status(), "degenerate: free x, y, yaw");
 }
 
 }  // namespace marssim::estimation

@@ -9,6 +9,7 @@
 
 #include "marssim/core/yaml_override.hpp"
 #include "marssim/estimation/laser_odometry.hpp"
+#include "marssim/estimation/prior_matching.hpp"
 #include "marssim/estimation/occupancy_mapper.hpp"
 #include "marssim/estimation/scan_projection.hpp"
 #include "marssim/render/frame_spec.hpp"
@@ -30,6 +31,20 @@ struct TerrainConfig {
   std::optional<terrain::ProceduralDetail> detail;  // added on top of a DEM
   terrain::TerrainGeneration generate;
   double reflectance = terrain::kRegolithReflectance;  // what the laser sees of it
+};
+
+/// The orbital prior map the scene hands its vehicles (scene key `prior`): a
+/// DEM product, or one derived from the truth terrain as an orbiter would see it.
+struct PriorConfig {
+  std::string dem_path;             // a product; empty: derived from the terrain
+  int band = 1;
+  double post_m = 1.0;              // derived: the post spacing (HiRISE about 1 m, CTX about 6 m)
+  /// The product's vertical noise per post, 1σ: added to a derived prior's
+  /// posts; the stated accuracy of a DEM product. The vehicles are told it.
+  double vertical_sigma_m = 0.0;
+  /// Where the product puts the terrain less where it is (east, north): its
+  /// georeferencing error, which the vehicles are not told.
+  Eigen::Vector2d misregistration_m = Eigen::Vector2d::Zero();
 };
 
 struct MeshConfig {
@@ -118,6 +133,9 @@ struct NavigationSceneConfig {
   /// Laser odometry against the vehicle's own map aids the filter (the key
   /// `laser_odometry`; absent: the lasers only map).
   std::optional<estimation::LaserOdometryConfig> laser_odometry;
+  /// Absolute fixes from matching its scans against the scene's `prior` (the
+  /// key `prior_matching`; absent: the prior is not used).
+  std::optional<estimation::PriorMatchingConfig> prior_matching;
 };
 
 struct VehicleConfig {
@@ -160,6 +178,7 @@ struct SceneConfig {
   double truth_rate_hz = 200.0;     // rate of the truth trajectory samples (scripted vehicles)
   double physics_rate_hz = 500.0;   // Bullet's fixed step (vehicles with a mission)
   TerrainConfig terrain;
+  std::optional<PriorConfig> prior;
   std::vector<MeshConfig> meshes;
   std::vector<VehicleConfig> vehicles;
   estimation::OccupancyMapConfig mapping;

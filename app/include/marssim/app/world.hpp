@@ -8,6 +8,7 @@
 #include "marssim/core/frames.hpp"
 #include "marssim/core/gravity.hpp"
 #include "marssim/core/planet.hpp"
+#include "marssim/estimation/prior_map.hpp"
 #include "marssim/sensors/barometer.hpp"
 #include "marssim/sensors/imu.hpp"
 #include "marssim/sensors/laser_mount.hpp"
@@ -70,6 +71,10 @@ struct World {
   const core::Planet* planet = nullptr;
   core::MapFrame frame;
   std::unique_ptr<terrain::HeightGrid> grid;
+  /// The scene's orbital prior map (scene key `prior`), in map coordinates,
+  /// and as the vehicles hold it, in N; null without one.
+  std::unique_ptr<terrain::HeightGrid> prior_M;
+  std::shared_ptr<const estimation::ElevationPrior> prior_N;
   std::vector<terrain::TriangleMesh> meshes_M;  // placed, map coordinates
   std::unique_ptr<terrain::RayScene> scene;
   std::vector<VehicleModel> vehicles;

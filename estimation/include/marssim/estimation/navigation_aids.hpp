@@ -54,4 +54,11 @@ double MapRegistration(NavigationFilter& f, const ImuMounting& m, const Eigen::I
                        const Eigen::Vector3d& center_K, const Eigen::Matrix<double, 6, Eigen::Dynamic>& basis,
                        const Eigen::MatrixXd& covariance, double gate);
 
+/// A registration against an orbital prior map, which lies in N itself: the
+/// body pose X_NB measured in the combinations z = basisᵀ·δ about `center_N`,
+/// as MapRegistration but absolute (the map's anchor plays no part).
+double PriorRegistration(NavigationFilter& f, const ImuMounting& m, const Eigen::Isometry3d& X_NB_measured,
+                         const Eigen::Vector3d& center_N, const Eigen::Matrix<double, 6, Eigen::Dynamic>& basis,
+                         const Eigen::MatrixXd& covariance, double gate);
+
 }  // namespace marssim::estimation

@@ -15,6 +15,7 @@
 #include "marssim/estimation/delayed_fusion.hpp"
 #include "marssim/estimation/laser_odometry.hpp"
 #include "marssim/estimation/navigation_aids.hpp"
+#include "marssim/estimation/prior_matching.hpp"
 #include "marssim/estimation/scan_placer.hpp"
 
 namespace marssim::estimation {
@@ -50,6 +51,10 @@ struct StackConfig {
   std::vector<PlacedLaser> lasers;                 // laser k, for placing its scans
   /// Laser odometry against the vehicle's own map (none: the lasers do not aid).
   std::optional<LaserOdometryConfig> laser_odometry;
+  /// An orbital prior map of the area, and how the vehicle matches its scans
+  /// against it for absolute fixes (none: no prior matching).
+  std::shared_ptr<const ElevationPrior> prior;
+  std::optional<PriorMatchingConfig> prior_matching;
   void Validate() const;                   // core::InputError naming the field
 };
 
@@ -68,6 +73,7 @@ class OnboardStack : public comm::MessageSink {
  public:
   using SolutionSink = std::function<void(const NavigationSolution&)>;
   using SweepSink = std::function<void(const SweepFix&)>;
+  using PriorSink = std::function<void(const PriorFix&)>;
   /// `on_solution` hears the solution after every IMU sample from the levelling
   /// on; `on_scan` (optional) every laser scan once the solutions cover it,
   /// placed on them (ScanPlacer).
@@ -80,6 +86,8 @@ class OnboardStack : public comm::MessageSink {
   void Finish();
   /// Hears every laser-odometry sweep once it is registered (its status, its fix).
   void SetSweepSink(SweepSink sink) { on_sweep_ = std::move(sink); }
+  /// Hears every prior-map match once it is offered to the filter.
+  void SetPriorSink(PriorSink sink) { on_prior_ = std::move(sink); }
 
  private:
   void OnImu(const comm::ImuSample& m);
@@ -94,6 +102,8 @@ class OnboardStack : public comm::MessageSink {
   void OnPlaced(PlacedScan&& scan);
   /// Offers a sweep's fix to the filter and records what it made of it.
   void Fuse(SweepFix& fix);
+  /// Offers a prior-map fix to the filter and records what it made of it.
+  void FusePrior(PriorFix& fix);
 
   StackConfig config_;
   core::LocalGravity gravity_;
@@ -103,6 +113,8 @@ class OnboardStack : public comm::MessageSink {
   ScanPlacer::Sink on_scan_;
   std::optional<LaserOdometry> odometry_;
   SweepSink on_sweep_;
+  std::optional<PriorMatcher> prior_matcher_;
+  PriorSink on_prior_;
   core::Time first_stamp_ = 0;
   int samples_ = 0;
   Eigen::Vector3d gyro_sum_ = Eigen::Vector3d::Zero(), force_sum_ = Eigen::Vector3d::Zero();

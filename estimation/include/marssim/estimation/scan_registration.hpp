@@ -28,6 +28,17 @@ struct RegistrationConfig {
   /// this is their test made independent of the number of points.
   double min_normal_rms = 0.1;
   int min_partners = 50;               // fewer partnered points give no fix at all
+  /// The covariance of the tilt the target's own noise gives its planes'
+  /// normals (their north and east components): a noisy elevation grid tilts
+  /// its triangles at random, σ_h²/post²·[[2, 1], [1, 2]] (a triangle's two
+  /// slopes share a post). It is no constraint: what such tilts add to the
+  /// normals' mean square along each direction (through the lever arms, for
+  /// the rotations) is taken out before the test above, and the covariance
+  /// along a direction grows by (ν² + noise²)/ν², since the Hessian counted it
+  /// as information. What is taken out is the noise's expectation: its spread
+  /// over N points, about noise·(2/N)^¼ in RMS, must stay below
+  /// min_normal_rms. Zero for the vehicle's own map.
+  Eigen::Matrix2d target_tilt_covariance = Eigen::Matrix2d::Zero();
   /// The planes' own error along their normals (a voxel's plane is fitted to
   /// the part of it first seen, over the roughness within it), which does not
   /// average down with the number of points: along a direction whose normal
@@ -83,7 +94,7 @@ struct Registration {
 /// says nothing. The covariance is the inverse of the weighted Hessian in those
 /// directions, scaled by the reduced χ² when it exceeds 1 and by the inflation,
 /// plus the planes' bias in each direction.
-Registration RegisterSweep(const SurfaceMap& map, const std::vector<Eigen::Vector3d>& sweep, const Eigen::Vector3d& center,
+Registration RegisterSweep(const SurfaceModel& map, const std::vector<Eigen::Vector3d>& sweep, const Eigen::Vector3d& center,
                            const RegistrationConfig& config);
 
 }  // namespace marssim::estimation

@@ -53,7 +53,15 @@ struct SurfacePatch {
   double thickness_m = 0.0;
 };
 
-class SurfaceMap {
+/// What scan registration registers against: a surface that gives the plane
+/// near a point (the vehicle's own map, or an orbital prior's elevation grid).
+class SurfaceModel {
+ public:
+  virtual ~SurfaceModel() = default;
+  virtual std::optional<SurfacePatch> PatchNear(const Eigen::Vector3d& q) const = 0;
+};
+
+class SurfaceMap : public SurfaceModel {
  public:
   explicit SurfaceMap(const SurfaceMapConfig& config);
 
@@ -64,7 +72,7 @@ class SurfaceMap {
   void RemoveFarFrom(const Eigen::Vector3d& p);
   /// The plane whose centroid is nearest `q` among the voxel holding `q` and
   /// its 26 neighbours, or none when none of them is a plane.
-  std::optional<SurfacePatch> PatchNear(const Eigen::Vector3d& q) const;
+  std::optional<SurfacePatch> PatchNear(const Eigen::Vector3d& q) const override;
 
   bool empty() const { return voxels_.empty(); }
   std::size_t voxels() const { return voxels_.size(); }

@@ -1,0 +1,230 @@
+#include "marssim/estimation/prior_matching.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
+#include <algorithm>
+#include <cmath>
+
+namespace marssim::estimation {
+namespace {
+
+constexpr int kKept[3] = {0, 1, 5};       // north, east and yaw in δ = [t; ω]
+constexpr int kNuisance[3] = {2, 3, 4};   // down, roll and pitch: solved, not fused
+
+std::int64_t CellKey(int i, int j) { return (static_cast<std::int64_t>(j) << 32) ^ static_cast<std::uint32_t>(i); }
+
+/// The registration's information on δ, Λ = B·C⁻¹·Bᵀ, marginalised onto
+/// north, east and yaw (Schur complement of the nuisance block, which the
+/// prior's datum and the window's tilt leave to the registration):
+/// its eigen-directions, embedded in δ, and their variances.
+void MarginaliseHorizontal(const Registration& r, Eigen::Matrix<double, 6, Eigen::Dynamic>* basis, Eigen::MatrixXd* covariance) {
+  const Eigen::Matrix<double, 6, 6> L = r.basis * r.covariance.inverse() * r.basis.transpose();
+  Eigen::Matrix3d Lkk, Lkn, Lnn;
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) {
+      Lkk(a, b) = L(kKept[a], kKept[b]);
+      Lkn(a, b) = L(kKept[a], kNuisance[b]);
+      Lnn(a, b) = L(kNuisance[a], kNuisance[b]);
+    }
+  }
+  const Eigen::Matrix3d marginal = Lkk - Lkn * Lnn.completeOrthogonalDecomposition().pseudoInverse() * Lkn.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(marginal);
+  // A direction with less information than a σ of 1 km (or 1000 rad) is none:
+  // what is left of a free direction after the Schur complement's rounding.
+  constexpr double kLeast = 1e-6;
+  std::vector<int> kept;
+  for (int k = 0; k < 3; ++k) {
+    if (eig.eigenvalues()(k) > kLeast) kept.push_back(k);
+  }
+  basis->setZero(6, static_cast<int>(kept.size()));
+  covariance->setZero(static_cast<int>(kept.size()), static_cast<int>(kept.size()));
+  for (std::size_t c = 0; c < kept.size(); ++c) {
+    for (int a = 0; a < 3; ++a) (*basis)(kKept[a], static_cast<int>(c)) = eig.eigenvectors()(a, kept[c]);
+    (*covariance)(static_cast<int>(c), static_cast<int>(c)) = 1.0 / eig.eigenvalues()(kept[c]);
+  }
+}
+
+}  // namespace
+
+RegistrationConfig PriorMatchingConfig::DefaultRegistration() {
+  RegistrationConfig r;
+  r.max_residual_m = 3.0;
+  r.kernel_m = 0.3;
+  r.range_sigma_m = 0.05;
+  r.lever_m = 20.0;
+  r.min_normal_rms = 0.02;
+  r.plane_bias_m = 0.005;
+  r.min_partners = 30;
+  return r;
+}
+
+void PriorMatchingConfig::Validate() const {
+  registration.Validate();
+  core::RequireInside("prior_matching", "window_s", window_s, kWindow);
+  core::RequireInside("prior_matching", "min_points_per_cell", min_points_per_cell, kPoints);
+  core::RequireInside("prior_matching", "min_cells", min_cells, kCells);
+  core::RequireInside("prior_matching", "search_sigmas", search_sigmas, kSigmas);
+  core::RequireInside("prior_matching", "max_search_m", max_search_m, kSearch);
+  core::RequireInside("prior_matching", "horizontal_sigma_m", horizontal_sigma_m, kHorizontal);
+  core::RequireInside("prior_matching", "gate_probability", gate_probability, kGate);
+}
+
+PriorMatcher::PriorMatcher(const PriorMatchingConfig& config, std::shared_ptr<const ElevationPrior> prior)
+    : config_(config), prior_(std::move(prior)), surface_(*prior_) {
+  config_.Validate();
+}
+
+std::optional<PriorFix> PriorMatcher::AddScan(const PlacedScan& scan, double position_sigma_m) {
+  if (!scan.placed) return std::nullopt;
+  if (window_start_ && scan.stamp - *window_start_ >= core::FromSeconds(config_.window_s)) {
+    PriorFix fix = Match(position_sigma_m);
+    cells_.clear();
+    middles_.clear();
+    window_start_.reset();
+    return fix;
+  }
+  if (!window_start_) window_start_ = scan.stamp;
+  middles_.emplace_back(scan.mid_stamp, scan.X_NB_mid);
+  // The local elevation model: the points' mean in each cell about a prior post.
+  const ElevationPrior& p = *prior_;
+  for (const Eigen::Vector3d& q : scan.placed->points_A) {
+    const int i = static_cast<int>(std::lround((q.y() - p.east0_m) / p.spacing_m));
+    const int j = static_cast<int>(std::lround((q.x() - p.north0_m) / p.spacing_m));
+    Cell& c = cells_[CellKey(i, j)];
+    ++c.count;
+    c.sum += q;
+    c.sum_z2 += q.z() * q.z();
+  }
+  return std::nullopt;
+}
+
+Eigen::Vector3d PriorMatcher::CoarseSearch(const std::vector<Eigen::Vector3d>& heights, double radius_m) const {
+  const double s = prior_->spacing_m;
+  const int steps = static_cast<int>(std::floor(radius_m / s));
+  Eigen::Vector3d best = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double best_cost = std::numeric_limits<double>::infinity();
+  // The heights' spread about their mean offset from the prior (the prior's
+  // datum and the vehicle's height error are one unknown shift), over the
+  // candidates that keep at least half of them on the prior.
+  for (int a = -steps; a <= steps; ++a) {
+    for (int b = -steps; b <= steps; ++b) {
+      double sum = 0.0, sum2 = 0.0;
+      int n = 0;
+      for (const Eigen::Vector3d& q : heights) {
+        const std::optional<double> h = surface_.HeightAt(q.x() + a * s, q.y() + b * s);
+        if (!h) continue;
+        const double r = -q.z() - *h;
+        sum += r;
+        sum2 += r * r;
+        ++n;
+      }
+      if (2 * n < static_cast<int>(heights.size())) continue;
+      const double mean = sum / n, cost = sum2 / n - mean * mean;
+      if (cost < best_cost) {
+        best_cost = cost;
+        best = Eigen::Vector3d(a * s, b * s, mean);
+      }
+    }
+  }
+  return best;
+}
+
+PriorFix PriorMatcher::Match(double position_sigma_m) const {
+  PriorFix fix;
+  const auto& [stamp, X_NB] = middles_[middles_.size() / 2];
+  fix.stamp = stamp;
+  fix.X_NB_placed = X_NB;
+  fix.basis.resize(6, 0);
+  // The local heights, sorted by post (the hash's order differs between library builds).
+  std::vector<std::pair<std::int64_t, const Cell*>> cells;
+  for (const auto& [key, c] : cells_) {
+    if (c.count >= config_.min_points_per_cell) cells.emplace_back(key, &c);
+  }
+  std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Eigen::Vector3d> heights;
+  double mean_variance = 0.0;  // of the cells' mean heights: their points' spread over their count
+  for (const auto& [key, c] : cells) {
+    const Eigen::Vector3d mean = c->sum / c->count;
+    heights.push_back(mean);
+    mean_variance += std::max(0.0, c->sum_z2 / c->count - mean.z() * mean.z()) / c->count;
+  }
+  fix.cells = static_cast<int>(heights.size());
+  if (fix.cells < config_.min_cells) {
+    fix.status = "too few heights (" + std::to_string(fix.cells) + ")";
+    return fix;
+  }
+  const double s = prior_->spacing_m;
+  const double radius = std::clamp(config_.search_sigmas * position_sigma_m, s, std::max(s, config_.max_search_m));
+  const Eigen::Vector3d shift = CoarseSearch(heights, radius);  // whole posts north and east, and a height
+  if (!std::isfinite(shift.z())) {
+    fix.status = "no prior under the window";
+    return fix;
+  }
+  fix.coarse_m = shift.head<2>();
+  const ElevationPrior local = LocalModel(heights, shift, std::sqrt(mean_variance / heights.size()));
+  // The prior's posts are registered onto the local model, not the local
+  // heights onto the prior's triangles: the prior's noise, interpolated
+  // between posts, is smallest at the triangles' centroids, which would pull
+  // heights sitting on the posts a third of a post aside.
+  std::vector<Eigen::Vector3d> posts;
+  const PriorSurface local_surface(local);
+  for (int j = 0; j < local.rows; ++j) {
+    for (int i = 0; i < local.columns; ++i) {
+      const double n = local.north0_m + j * s, e = local.east0_m + i * s;
+      const std::optional<double> h = surface_.HeightAt(n, e);
+      if (local.at(i, j) == local.at(i, j) && h) posts.emplace_back(n, e, -*h);
+    }
+  }
+  RegistrationConfig registration = config_.registration;
+  registration.range_sigma_m = std::hypot(registration.range_sigma_m, prior_->vertical_sigma_m);
+  // The local heights' own noise tilts the model's triangles at random: a
+  // triangle's two slopes are differences of three heights, two sharing one.
+  registration.target_tilt_covariance << 2.0, 1.0, 1.0, 2.0;
+  registration.target_tilt_covariance *= local.vertical_sigma_m * local.vertical_sigma_m / (s * s);
+  fix.center = X_NB.translation() + shift;
+  fix.registration = RegisterSweep(local_surface, posts, fix.center, registration);
+  fix.status = fix.registration.Status();
+  if (fix.registration.constrained() == 0) return fix;
+  // The posts moved onto the local model by C: the local model onto the prior
+  // by C⁻¹, whose δ about the centre is −δ to first order (the same basis and covariance).
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = shift;
+  fix.X_NB_measured = fix.registration.correction.inverse() * T * X_NB;
+  MarginaliseHorizontal(fix.registration, &fix.basis, &fix.covariance);
+  // The product's own misregistration, which no match removes: σ_h² on north and east.
+  const Eigen::MatrixXd horizontal = fix.basis.topRows<2>();
+  fix.covariance += config_.horizontal_sigma_m * config_.horizontal_sigma_m * horizontal.transpose() * horizontal;
+  return fix;
+}
+
+ElevationPrior PriorMatcher::LocalModel(const std::vector<Eigen::Vector3d>& heights, const Eigen::Vector3d& shift,
+                                        double height_sigma_m) const {
+  const ElevationPrior& p = *prior_;
+  const double s = p.spacing_m;
+  auto post = [&](const Eigen::Vector3d& q) {
+    return Eigen::Vector2i(static_cast<int>(std::lround((q.y() + shift.y() - p.east0_m) / s)),
+                           static_cast<int>(std::lround((q.x() + shift.x() - p.north0_m) / s)));
+  };
+  Eigen::Vector2i lo = Eigen::Vector2i::Constant(std::numeric_limits<int>::max()), hi = -lo;
+  for (const Eigen::Vector3d& q : heights) {
+    lo = lo.cwiseMin(post(q));
+    hi = hi.cwiseMax(post(q));
+  }
+  ElevationPrior local;
+  local.spacing_m = s;
+  local.vertical_sigma_m = height_sigma_m;
+  local.east0_m = p.east0_m + lo.x() * s;
+  local.north0_m = p.north0_m + lo.y() * s;
+  local.columns = std::max(2, hi.x() - lo.x() + 1);
+  local.rows = std::max(2, hi.y() - lo.y() + 1);
+  local.height_m.assign(static_cast<std::size_t>(local.columns) * local.rows, std::numeric_limits<float>::quiet_NaN());
+  // Each cell's mean height, shifted, at its post: the cell's points are spread about it.
+  for (const Eigen::Vector3d& q : heights) {
+    const Eigen::Vector2i k = post(q) - lo;
+    local.height_m[static_cast<std::size_t>(k.y()) * local.columns + k.x()] = static_cast<float>(-(q.z() + shift.z()));
+  }
+  return local;
+}
+
+}  // namespace marssim::estimation

@@ -1,0 +1,102 @@
+#include "marssim/estimation/prior_matching.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "marssim/core/error.hpp"
+
+namespace marssim::estimation {
+namespace {
+
+constexpr core::Time kScan = 25'000'000;  // 40 Hz
+
+/// Rolling terrain with relief at several scales, height above O at (north, east).
+double Relief(double n, double e) {
+  return 0.6 * std::sin(e / 7.0) * std::cos(n / 5.0) + 0.3 * std::sin((e + 2.0 * n) / 3.0) + 0.2 * std::cos(e / 2.3 - n / 4.1);
+}
+double Flat(double, double) { return 0.0; }
+
+std::shared_ptr<ElevationPrior> Prior(double (*height)(double, double), double spacing_m = 1.0, double half_m = 60.0) {
+  auto p = std::make_shared<ElevationPrior>();
+  p->north0_m = p->east0_m = -half_m;
+  p->spacing_m = spacing_m;
+  p->columns = p->rows = static_cast<int>(2 * half_m / spacing_m) + 1;
+  p->vertical_sigma_m = 0.05;
+  for (int j = 0; j < p->rows; ++j) {
+    for (int i = 0; i < p->columns; ++i) p->height_m.push_back(static_cast<float>(height(p->north0_m + j * spacing_m, p->east0_m + i * spacing_m)));
+  }
+  return p;
+}
+
+/// `count` scans of the terrain within 25 m of the body at O, placed on a
+/// pose that is off the truth by `error` (X_placed = error·X_true): the points are off by as much.
+std::vector<PlacedScan> Scans(double (*height)(double, double), int count, core::Time first, const Eigen::Isometry3d& error,
+                              std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-25.0, 25.0);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  std::vector<PlacedScan> scans(count);
+  for (int k = 0; k < count; ++k) {
+    PlacedScan& s = scans[k];
+    s.stamp = first + k * kScan;
+    s.mid_stamp = s.stamp + kScan / 2;
+    s.X_NB_mid = error;
+    s.placed = PlacedPoints{};
+    for (int i = 0; i < 1500; ++i) {
+      const double n = u(rng), e = u(rng);
+      if (n * n + e * e > 625.0) continue;
+      s.placed->points_A.push_back(error * Eigen::Vector3d(n, e, -height(n, e) + noise(rng)));
+    }
+  }
+  return scans;
+}
+
+Eigen::Isometry3d Error(double north_m, double east_m, double yaw_deg) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X.translation() = Eigen::Vector3d(north_m, east_m, 0.3);
+  return X;
+}
+
+/// Feeds a 2 s window and the scan that closes it.
+PriorFix Match(PriorMatcher& m, const std::vector<PlacedScan>& scans, double sigma_m) {
+  std::optional<PriorFix> fix;
+  for (const PlacedScan& s : scans) {
+    if (auto f = m.AddScan(s, sigma_m)) fix = std::move(f);
+  }
+  EXPECT_TRUE(fix.has_value());
+  return fix.value_or(PriorFix{});
+}
+
+PriorMatchingConfig Config() {
+  PriorMatchingConfig c;
+  c.window_s = 2.0;
+  return c;
+}
+
+}  // namespace
+
+TEST(PriorMatcher, FindsTheWindowInThePriorAndMeasuresTheTruePose) {
+  for (const Eigen::Isometry3d& error : {Error(0.3, -0.2, 0.3), Error(-2.6, 1.7, -0.5), Error(0.0, 0.0, 0.0)}) {
+    PriorMatcher m(Config(), Prior(Relief));
+    const PriorFix fix = Match(m, Scans(Relief, 81, 0, error, 3), 1.5);
+    ASSERT_EQ(fix.basis.cols(), 3) << fix.status;
+    // The measured pose is the truth (O, level, heading north), in north, east and yaw.
+    EXPECT_NEAR(fix.X_NB_measured.translation().x(), 0.0, 0.03) << fix.status;
+    EXPECT_NEAR(fix.X_NB_measured.translation().y(), 0.0, 0.03);
+    const Eigen::Matrix3d R = fix.X_NB_measured.linear();
+    EXPECT_NEAR(std::atan2(R(1, 0), R(0, 0)) * 180.0 / M_PI, 0.0, 0.03);
+    EXPECT_EQ(fix.stamp, 40 * kScan + kScan / 2);  // the window's middle scan's middle beam
+  }
+}
+
+TEST(PriorMatcher, AFlatPriorFixesNothing) {
+  PriorMatcher m(Config(), Prior(Flat));
+  const PriorFix fix = Match(m, Scans(Flat, 81, 0, Error(0.3, -0.2, 0.3), 3), 1.0);
+  EXPECT_EQ(fix.basis.cols(), 0);
+  EXPECT_NE(fix.status.find("degenerate"), std::string::npos) << fix.status;
+}
+
+}  // namespace marssim::estimation

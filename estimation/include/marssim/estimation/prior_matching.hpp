@@ -34,11 +34,11 @@ struct PriorMatchingConfig {
   /// match can remove, added to every fix's position.
   double horizontal_sigma_m = 0.1;
   double gate_probability = 0.999;  // as laser odometry's: a fix less likely than this is refused
-  /// Registration of the local heights against the prior's triangles. A local
-  /// cell's mean height differs from the prior's post by the relief below the
-  /// post's size: range_sigma_m, kernel_m. The flat directions: a gentle plain
-  /// still fixes x and y through its small slopes, but a vertical misfit of
-  /// plane_bias_m is worth plane_bias_m/ν along a direction of normal RMS ν.
+  /// Registration of the prior's posts onto the local elevation model. A
+  /// local cell's mean height differs from the prior's post by the relief
+  /// below the post's size: range_sigma_m, kernel_m. The flat directions: a
+  /// gentle plain still fixes x and y through its small slopes, but a vertical
+  /// misfit of plane_bias_m is worth plane_bias_m/ν along a direction of normal RMS ν.
   RegistrationConfig registration = DefaultRegistration();
   static RegistrationConfig DefaultRegistration();
   static constexpr core::Interval kWindow{0.5, 3600.0}, kPoints{1, 1e6}, kCells{6, 1e9}, kSigmas{0.1, 100.0};
@@ -72,7 +72,7 @@ class PriorMatcher {
   /// A scan placed on the vehicle's poses in N (unplaced ones are skipped). A
   /// scan stamped window_s or more after the window's first closes the window
   /// and is left out of it; the window's match is returned, searched within
-  /// `search_m` (the filter's horizontal σ, see search_sigmas) of its place.
+  /// search_sigmas·`position_sigma_m` (the filter's horizontal σ) of its place.
   /// The next window begins with the next scan, placed after the fix was offered.
   std::optional<PriorFix> AddScan(const PlacedScan& scan, double position_sigma_m);
 

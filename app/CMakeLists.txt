@@ -13,7 +13,7 @@ marssim_module(render
 target_include_directories(marssim_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/render/include)
 
 marssim_module(app
-  SOURCES src/scene_config.cpp src/vehicle_scene_config.cpp src/world.cpp src/orbital_prior.cpp src/runner.cpp src/scans.cpp src/evaluation.cpp src/outputs.cpp
+  SOURCES src/scene_config.cpp src/vehicle_scene_config.cpp src/world.cpp src/orbital_prior.cpp src/refined_dem.cpp src/runner.cpp src/scans.cpp src/evaluation.cpp src/outputs.cpp
           src/simulation_scene.cpp src/terrain_commands.cpp src/scan_command.cpp src/bench_command.cpp src/bench_mapping.cpp src/bench_scans.cpp src/bench_slam.cpp src/bench_navigation.cpp src/check_command.cpp src/presets_command.cpp
           src/sensor_commands.cpp src/inertial_sensors.cpp src/wheel_encoder_sampler.cpp src/sensor_recorder.cpp src/vehicle_motion.cpp src/truth_streams.cpp src/onboard_navigation.cpp src/true_times.cpp src/navigate_command.cpp src/serve_command.cpp src/replay_command.cpp src/bridge_command.cpp src/link_merge.cpp src/scip_stamps.cpp src/sensor_ports.cpp src/stop_signals.cpp src/finished_run.cpp src/navigation_evaluation.cpp src/summary.cpp src/reference_products.cpp src/clouds_and_maps.cpp src/estimated_products.cpp src/scan_pipeline.cpp
           src/sweep_plan.cpp src/process_pool.cpp src/aggregate.cpp src/navigation_consistency.cpp src/slurm_sweep.cpp src/sweep_command.cpp

@@ -6,8 +6,10 @@
 # which a 1 m-post prior resolves. The prior is derived from the terrain: each
 # post the mean of the terrain under it (a HiRISE-class DTM, 1 m posts, 0.1 m
 # vertical noise). Every 10 s the rover grids what its turret saw into a local
-# elevation model, finds it in the prior and fuses its north, east and yaw
-# (estimates/ugv_prior.csv). A CTX-class prior: --set prior.post_m=6.
+# elevation model, finds it in the prior and fuses its pose where the terrain
+# constrains it (estimates/ugv_prior.csv); the filter estimates the gyros'
+# scale factors. Its refined DEM: maps/ugv_dem.tif. A CTX-class prior:
+# --set prior.post_m=6.
 #   build/app/marssim sweep scenes/ugv_traverse_prior.yaml --out DIR --seeds 1-5 --jobs 2
 name: ugv_traverse_prior
 planet: mars
@@ -26,7 +28,7 @@ vehicles:
     imu: {model: adis16488, rate_hz: 200, position_m: [0.05, 0.0, -0.05]}
     barometer: {rate_hz: 10}
     wheel_encoders: {counts_per_revolution: 4096, rate_hz: 50}
-    navigation: {alignment_s: 10, prior_matching: {}}
+    navigation: {alignment_s: 10, estimate_gyro_scale: true, prior_matching: {}}
     mission:
       - {east_north_m: [25, 25], hold_s: 11}
       - {east_north_m: [25, 275], speed_mps: 0.5}

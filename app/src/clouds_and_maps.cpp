@@ -13,6 +13,7 @@ CloudsAndMaps::CloudsAndMaps(const World& w, const std::filesystem::path& out, c
   builds_.push_back(!mirror_ || std::find(builds_.begin(), builds_.end(), true) != builds_.end());
   for (std::size_t k = 0; k <= w.vehicles.size(); ++k) {
     maps_.emplace_back(w.config.mapping);
+    dems_.emplace_back(w);
     if (out.empty()) continue;
     const std::string name = k < w.vehicles.size() ? w.vehicles[k].name : "merged";
     clouds_.push_back(std::make_unique<PlyStream>((out / "clouds" / (name + suffix + ".ply")).string(), w.frame));
@@ -32,7 +33,9 @@ std::vector<estimation::ScanUpdate> CloudsAndMaps::Add(const std::vector<Scan>& 
   core::ParallelFor(2, [&](std::size_t which) {
     for (std::size_t i = 0; i < scans.size(); ++i) {
       const std::size_t m = which == 0 ? scans[i].vehicle : maps_.size() - 1;
-      if (builds_[m]) maps_[m].Apply(scans[i].update ? *scans[i].update : updates[i]);
+      if (!builds_[m]) continue;
+      maps_[m].Apply(scans[i].update ? *scans[i].update : updates[i]);
+      if (!out_.empty()) dems_[m].Add(*scans[i].points_N);  // a viewer writes no DEM
     }
   });
   if (clouds_.empty()) return updates;
@@ -44,14 +47,18 @@ std::vector<estimation::ScanUpdate> CloudsAndMaps::Add(const std::vector<Scan>& 
   return updates;
 }
 
-void CloudsAndMaps::WriteVehicle(std::size_t v) {
+DemFigures CloudsAndMaps::WriteVehicle(std::size_t v) {
   clouds_[v]->Close();
-  map(v).WriteBinary((out_ / "maps" / (w_.vehicles[v].name + suffix_ + ".bt")).string());
+  const std::string name = w_.vehicles[v].name + suffix_;
+  map(v).WriteBinary((out_ / "maps" / (name + ".bt")).string());
+  return dem(v).Write((out_ / "maps" / (name + "_dem.tif")).string());
 }
 
-void CloudsAndMaps::WriteMerged() {
+DemFigures CloudsAndMaps::WriteMerged() {
   clouds_.back()->Close();
-  merged_map().WriteBinary((out_ / "maps" / ("merged" + suffix_ + ".bt")).string());
+  const std::string name = "merged" + suffix_;
+  merged_map().WriteBinary((out_ / "maps" / (name + ".bt")).string());
+  return dem(maps_.size() - 1).Write((out_ / "maps" / (name + "_dem.tif")).string());
 }
 
 }  // namespace marssim::app

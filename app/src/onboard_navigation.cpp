@@ -36,6 +36,7 @@ estimation::ImuNoiseFigures DatasheetFigures(const sensors::ImuModel& m) {
   f.accel_bias_instability = m.accel.bias_instability;
   f.gyro_turn_on_bias = m.gyro.turn_on_bias_sigma;
   f.accel_turn_on_bias = m.accel.turn_on_bias_sigma;
+  f.gyro_scale_factor = m.gyro.scale_factor_sigma;
   return f;
 }
 
@@ -48,6 +49,7 @@ estimation::StackConfig StackConfigFor(const World& w, std::size_t v) {
   s.latitude_rad = w.latitude_rad;
   s.origin_elevation_m = w.frame.origin_M().z();
   s.imu = DatasheetFigures(m.imu->model);
+  if (!c.navigation->estimate_gyro_scale) s.imu.gyro_scale_factor = 0.0;  // the states stay at zero
   s.mounting.X_BU = m.imu->X_BU;
   // The output is the internal rate decimated by D = round(internal / output) (sensors/imu.hpp).
   const double internal = m.imu->model.internal_rate_hz;
@@ -127,7 +129,8 @@ OnboardNavigation::OnboardNavigation(const World& w, std::size_t v, const std::s
     prior_ = CreateOutputFile(prior_path_);
     std::fprintf(prior_.get(),
                  "stamp_s,cells,coarse_north_m,coarse_east_m,partners,iterations,converged,rms_m,constrained,"
-                 "d_north_m,d_east_m,d_yaw_deg,sigma_north_m,sigma_east_m,sigma_yaw_deg,nis,fused,status\n");
+                 "d_north_m,d_east_m,d_down_m,d_tilt_north_deg,d_tilt_east_deg,d_yaw_deg,sigma_north_m,sigma_east_m,"
+                 "sigma_down_m,sigma_tilt_north_deg,sigma_tilt_east_deg,sigma_yaw_deg,nis,fused,status\n");
     stack_->SetPriorSink([this](const estimation::PriorFix& fix) { WritePriorFix(fix); });
   }
 }
@@ -136,13 +139,25 @@ void OnboardNavigation::WritePriorFix(const estimation::PriorFix& f) {
   const estimation::Registration& r = f.registration;
   std::fprintf(prior_.get(), "%.9f,%d,%.3f,%.3f,%d,%d,%d,%.6f,%d", core::ToSeconds(f.stamp), f.cells, f.coarse_m.x(), f.coarse_m.y(),
                r.partners, r.iterations, r.converged ? 1 : 0, r.rms_m, static_cast<int>(f.basis.cols()));
-  // The fix's change to the placed pose (north, east, yaw), and the σ of the fused combinations along each.
+  // The fix's change to the placed pose: north, east and down, the rotation
+  // about N's north and east axes (the tilt) and the yaw; then the σ along each.
   const Eigen::Vector3d d = f.X_NB_measured.translation() - f.X_NB_placed.translation();
-  const double yaw = core::YawPitchRollFromRotation(f.X_NB_measured.linear() * f.X_NB_placed.linear().transpose())[0];
+  const Eigen::Matrix3d R = f.X_NB_measured.linear() * f.X_NB_placed.linear().transpose();
+  const Eigen::AngleAxisd turn(R);
+  const Eigen::Vector3d w = turn.angle() * turn.axis();
+  const double yaw = core::YawPitchRollFromRotation(R)[0];
   const bool fix = f.basis.cols() > 0;
-  std::fprintf(prior_.get(), ",%.6f,%.6f,%.6f", fix ? d.x() : 0.0, fix ? d.y() : 0.0, fix ? core::RadToDeg(yaw) : 0.0);
-  const Eigen::MatrixXd P = fix ? Eigen::MatrixXd(f.basis * f.covariance * f.basis.transpose()) : Eigen::MatrixXd::Zero(6, 6);
-  std::fprintf(prior_.get(), ",%.6f,%.6f,%.6f", std::sqrt(P(0, 0)), std::sqrt(P(1, 1)), core::RadToDeg(std::sqrt(P(5, 5))));
+  for (const double x : {d.x(), d.y(), d.z(), core::RadToDeg(w.x()), core::RadToDeg(w.y()), core::RadToDeg(yaw)}) {
+    std::fprintf(prior_.get(), ",%.6f", fix ? x : 0.0);
+  }
+  // δ's covariance in the fused directions: z = Bᵀ·δ, so δ = B·(BᵀB)⁻¹·z (B's
+  // columns are orthonormal only in the registration's scaled space).
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(6, 6);
+  if (fix) {
+    const Eigen::MatrixXd Z = f.basis * (f.basis.transpose() * f.basis).inverse();
+    P = Z * f.covariance * Z.transpose();
+  }
+  for (int k = 0; k < 6; ++k) std::fprintf(prior_.get(), ",%.6f", k < 3 ? std::sqrt(P(k, k)) : core::RadToDeg(std::sqrt(P(k, k))));
   std::fprintf(prior_.get(), ",%.6g,%d,\"%s\"\n", f.nis, f.fused ? 1 : 0, f.status.c_str());
 }
 

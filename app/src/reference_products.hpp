@@ -58,10 +58,10 @@ class ReferenceProducts {
   const CloudsAndMaps& clouds_and_maps() const { return clouds_and_maps_; }
   const std::vector<std::vector<LatestScan>>& latest() const { return latest_; }
 
-  /// Closes vehicle v's cloud and writes its map.
-  void WriteVehicle(std::size_t v) { clouds_and_maps_.WriteVehicle(v); }
-  /// Closes the merged cloud and writes the merged map.
-  void WriteMerged() { clouds_and_maps_.WriteMerged(); }
+  /// Closes vehicle v's cloud and writes its map and DEM (CloudsAndMaps::WriteVehicle).
+  DemFigures WriteVehicle(std::size_t v) { return clouds_and_maps_.WriteVehicle(v); }
+  /// Closes the merged cloud and writes the merged map and DEM.
+  DemFigures WriteMerged() { return clouds_and_maps_.WriteMerged(); }
 
  private:
   const World& w_;

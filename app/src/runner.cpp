@@ -314,8 +314,7 @@ void Simulation::State::Write() {
   for (std::size_t v = 0; v < w.vehicles.size(); ++v) {
     const VehicleModel& vi = w.vehicles[v];
     const VehicleProducts& s = reference.vehicle(v);
-    reference.WriteVehicle(v);
-    own.WriteVehicle(v);
+    const DemFigures reference_dem = reference.WriteVehicle(v), own_dem = own.WriteVehicle(v);
     nlohmann::ordered_json j;
     j["name"] = vi.name;
     j["kind"] = vi.kind;
@@ -333,6 +332,8 @@ void Simulation::State::Write() {
     j["map_occupied_voxels"] = own.map(v).occupied_leaf_count();
     j["map_tiles"] = own.map(v).tiles().size();
     j["truth_pose_map_occupied_voxels"] = reference.map(v).occupied_leaf_count();
+    j["dem"] = DemJson(own_dem);
+    j["truth_pose_dem"] = DemJson(reference_dem);
     if (const auto placement = scans->own().figures(v)) j["placement"] = PlacementJson(*placement);
     j["evaluation_sample_points"] = s.sample.points().size();
     if (motion.has_mission(v)) AddMissionJson(motion.figures(v), &j);
@@ -346,8 +347,8 @@ void Simulation::State::Write() {
   summary["cloud_overlaps"] = OverlapsJson(w, Overlaps(false), unmixed ? Overlaps(true) : std::vector<CloudOverlap>{});
   timer.Lap("evaluation");
 
-  reference.WriteMerged();
-  own.WriteMerged();
+  summary["merged_truth_pose_dem"] = DemJson(reference.WriteMerged());
+  summary["merged_dem"] = DemJson(own.WriteMerged());
   summary["merged_map_occupied_voxels"] = own.merged_map().occupied_leaf_count();
   summary["merged_truth_pose_map_occupied_voxels"] = reference.merged_map().occupied_leaf_count();
   terrain::WriteDem(*w.grid, (out / "truth" / "terrain.tif").string(), "GTiff", TouchedRegion(w, truths));

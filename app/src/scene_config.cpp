@@ -191,6 +191,8 @@ SceneConfig ReadScene(const YamlReader& r, const std::string& path) {
     s.mapping.max_range_m = m.Real("max_range_m", s.mapping.max_range_m, OccupancyMapConfig::kMaxRange);
     s.mapping.prob_hit = m.Real("prob_hit", s.mapping.prob_hit, OccupancyMapConfig::kProbHit);
     s.mapping.prob_miss = m.Real("prob_miss", s.mapping.prob_miss, OccupancyMapConfig::kProbMiss);
+    s.dem.post_m = m.Real("dem_post_m", s.dem.post_m, RefinedDemConfig::kPost);
+    s.dem.min_points = static_cast<int>(m.Integer("dem_min_points", s.dem.min_points, 1, 1000000));
     try {
       s.mapping.Validate();  // what the ranges above cannot say: max_range_m within one map tile's reach
     } catch (const core::InputError& e) {

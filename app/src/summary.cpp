@@ -54,6 +54,17 @@ nlohmann::ordered_json PlacementJson(const PlacementFigures& f) {
   return j;
 }
 
+nlohmann::ordered_json DemJson(const DemFigures& f) {
+  nlohmann::ordered_json j;
+  j["posts"] = f.posts;
+  j["rms_m"] = f.rms_m;
+  j["bias_m"] = f.bias_m;
+  j["max_abs_m"] = f.max_abs_m;
+  j["prior_posts"] = f.prior_posts;
+  if (f.prior_posts > 0) j["prior_rms_m"] = f.prior_rms_m;
+  return j;
+}
+
 nlohmann::ordered_json NavigationJson(const NavigationFigures& f) {
   nlohmann::ordered_json j;
   j["epochs"] = f.epochs;

@@ -40,6 +40,8 @@ void AddMissionJson(const vehicles::MissionFigures& figures, nlohmann::ordered_j
 nlohmann::ordered_json NavigationJson(const NavigationFigures& figures);
 /// scans_placed, scans_unplaced, points, displacement_rms_m, displacement_max_m.
 nlohmann::ordered_json PlacementJson(const PlacementFigures& figures);
+/// posts, rms_m, bias_m, max_abs_m, prior_posts, and prior_rms_m when the prior covers a post.
+nlohmann::ordered_json DemJson(const DemFigures& figures);
 /// `unmixed`: the same pairs' overlaps without their mixed pixels (evaluation.overlap_without_mixed_pixels), or none.
 nlohmann::ordered_json OverlapsJson(const World& world, const std::vector<CloudOverlap>& overlaps,
                                     const std::vector<CloudOverlap>& unmixed);

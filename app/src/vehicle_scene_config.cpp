@@ -160,6 +160,7 @@ estimation::PriorMatchingConfig LoadPriorMatching(const YamlReader& r) {
   c.search_sigmas = r.Real("search_sigmas", c.search_sigmas, P::kSigmas);
   c.max_search_m = r.Real("max_search_m", c.max_search_m, P::kSearch);
   c.horizontal_sigma_m = r.Real("horizontal_sigma_m", c.horizontal_sigma_m, P::kHorizontal);
+  c.datum_sigma_m = r.Real("datum_sigma_m", c.datum_sigma_m, P::kDatum);
   c.gate_probability = r.Real("gate_probability", c.gate_probability, P::kGate);
   LoadRegistrationKeys(r, &c.registration);
   r.Finish();
@@ -178,6 +179,7 @@ NavigationSceneConfig LoadNavigation(const YamlReader& r, double duration_s) {
   }
   c.position_sigma_m = r.Real("position_sigma_m", c.position_sigma_m, 0.0, 1e4);
   c.heading_sigma_deg = r.Real("heading_sigma_deg", c.heading_sigma_deg, 0.0, 180.0);
+  c.estimate_gyro_scale = r.Flag("estimate_gyro_scale", c.estimate_gyro_scale);
   if (r.Has("laser_odometry")) c.laser_odometry = LoadLaserOdometry(r.Map("laser_odometry"));
   if (r.Has("prior_matching")) c.prior_matching = LoadPriorMatching(r.Map("prior_matching"));
   r.Finish();

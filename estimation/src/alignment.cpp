@@ -48,6 +48,7 @@ AlignmentPrior CoarseAlignment(const Eigen::Vector3d& w, const Eigen::Vector3d& 
   P.block<3, 3>(F::kAttitude, F::kAccelBias) = A * P_b;
   P.block<3, 3>(F::kAccelBias, F::kAttitude) = (A * P_b).transpose();
   P(F::kBaroBias, F::kBaroBias) = u.baro_bias_m * u.baro_bias_m;
+  P.block<3, 3>(F::kGyroScale, F::kGyroScale) = imu.gyro_scale_factor * imu.gyro_scale_factor * Eigen::Matrix3d::Identity();
   return out;
 }
 

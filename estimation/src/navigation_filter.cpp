@@ -37,7 +37,7 @@ Eigen::VectorXd JosephUpdate(PMatrix& P, const Eigen::VectorXd& y, const Eigen::
   return K * y;
 }
 
-/// The pose part of the invariant error, [ξ_p; ψ_N], as indices into the 16 states.
+/// The pose part of the invariant error, [ξ_p; ψ_N], as indices into the states.
 constexpr int kPoseIndex[6] = {NavigationFilter::kPosition,     NavigationFilter::kPosition + 1,
                                NavigationFilter::kPosition + 2, NavigationFilter::kAttitude,
                                NavigationFilter::kAttitude + 1, NavigationFilter::kAttitude + 2};
@@ -86,7 +86,7 @@ void NavigationFilter::Still() {
 void NavigationFilter::Propagate(const ImuIncrement& raw) {
   const double tau = raw.dt_s;
   ImuIncrement corrected = raw;
-  corrected.dtheta_rad -= b_g_ * tau;
+  corrected.dtheta_rad = (corrected.dtheta_rad - b_g_ * tau).cwiseQuotient(Eigen::Vector3d::Ones() + s_g_);
   corrected.dv_mps -= b_a_ * tau;
   w_U_ = corrected.dtheta_rad / tau;
   f_U_ = corrected.dv_mps / tau;
@@ -107,6 +107,11 @@ void NavigationFilter::Propagate(const ImuIncrement& raw) {
   F.block<3, 3>(kPosition, kVelocity) = Block3::Identity();
   F.block<3, 3>(kPosition, kAttitude) = -Pp * W;
   F.block<3, 3>(kPosition, kGyroBias) = -Pp * C_b;
+  // The scale factors enter as the biases do, through the rate: δω = δb_g + Ω·δs_g.
+  const Block3 C_Omega = C_b * w_U_.asDiagonal();
+  F.block<3, 3>(kPosition, kGyroScale) = -Pp * C_Omega;
+  F.block<3, 3>(kVelocity, kGyroScale) = -V * C_Omega;
+  F.block<3, 3>(kAttitude, kGyroScale) = -C_Omega;
   F.block<3, 3>(kVelocity, kPosition) = G;
   F.block<3, 3>(kVelocity, kVelocity) = -2.0 * W;
   // No specific force here: a right-invariant error's dynamics do not depend on
@@ -133,6 +138,9 @@ void NavigationFilter::Propagate(const ImuIncrement& raw) {
   q.segment<3>(kGyroBias).setConstant(2.0 * bg * bg / imu_.gyro_bias_wander_time_s);
   q.segment<3>(kAccelBias).setConstant(2.0 * ba * ba / imu_.accel_bias_wander_time_s);
   q(kBaroBias) = baro_bias_walk_ * baro_bias_walk_;
+  // A scale factor is all but constant: allow it to wander by its σ over 10 h,
+  // so the filter never becomes certain of it.
+  q.segment<3>(kGyroScale).setConstant(imu_.gyro_scale_factor * imu_.gyro_scale_factor / 36000.0);
   const Covariance Q = Covariance(q.asDiagonal()) + (arw * arw) * L_g * L_g.transpose();
   // Trapezoidal discretisation of the process noise (Groves eq. 3.46 to first order in Φ).
   P_ = Phi * P_ * Phi.transpose() + 0.5 * (Phi * Q * Phi.transpose() + Q) * tau;
@@ -189,6 +197,7 @@ void NavigationFilter::Reset(const Eigen::VectorXd& dx) {
   b_g_ += dx.segment<3>(kGyroBias);
   b_a_ += dx.segment<3>(kAccelBias);
   b_h_ += dx(kBaroBias);
+  s_g_ += dx.segment<3>(kGyroScale);
   if (dx.size() == kStates) return;
   // K̂ ← exp(ζ̂)·K̂, in the same left form.
   const Eigen::Quaterniond turn_K = RotationVectorToQuaternion(dx.segment<3>(kStates + 3));

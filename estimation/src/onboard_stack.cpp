@@ -93,8 +93,10 @@ void OnboardStack::OnPlaced(PlacedScan&& scan) {
   }
   if (prior_matcher_) {
     // The search spans the filter's horizontal uncertainty.
-    const double sigma = fusion_ ? std::sqrt(fusion_->filter().covariance().block<2, 2>(0, 0).diagonal().maxCoeff())
-                                 : config_.uncertainty.position_m.head<2>().maxCoeff();
+    const auto sigma = [this] {
+      return fusion_ ? std::sqrt(fusion_->filter().covariance().block<2, 2>(0, 0).diagonal().maxCoeff())
+                     : config_.uncertainty.position_m.head<2>().maxCoeff();
+    };
     if (std::optional<PriorFix> fix = prior_matcher_->AddScan(scan, sigma)) {
       FusePrior(*fix);
       if (on_prior_) on_prior_(*fix);

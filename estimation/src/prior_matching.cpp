@@ -1,51 +1,9 @@
 #include "marssim/estimation/prior_matching.hpp"
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/QR>
-
 #include <algorithm>
 #include <cmath>
 
 namespace marssim::estimation {
-namespace {
-
-constexpr int kKept[3] = {0, 1, 5};       // north, east and yaw in δ = [t; ω]
-constexpr int kNuisance[3] = {2, 3, 4};   // down, roll and pitch: solved, not fused
-
-std::int64_t CellKey(int i, int j) { return (static_cast<std::int64_t>(j) << 32) ^ static_cast<std::uint32_t>(i); }
-
-/// The registration's information on δ, Λ = B·C⁻¹·Bᵀ, marginalised onto
-/// north, east and yaw (Schur complement of the nuisance block, which the
-/// prior's datum and the window's tilt leave to the registration):
-/// its eigen-directions, embedded in δ, and their variances.
-void MarginaliseHorizontal(const Registration& r, Eigen::Matrix<double, 6, Eigen::Dynamic>* basis, Eigen::MatrixXd* covariance) {
-  const Eigen::Matrix<double, 6, 6> L = r.basis * r.covariance.inverse() * r.basis.transpose();
-  Eigen::Matrix3d Lkk, Lkn, Lnn;
-  for (int a = 0; a < 3; ++a) {
-    for (int b = 0; b < 3; ++b) {
-      Lkk(a, b) = L(kKept[a], kKept[b]);
-      Lkn(a, b) = L(kKept[a], kNuisance[b]);
-      Lnn(a, b) = L(kNuisance[a], kNuisance[b]);
-    }
-  }
-  const Eigen::Matrix3d marginal = Lkk - Lkn * Lnn.completeOrthogonalDecomposition().pseudoInverse() * Lkn.transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(marginal);
-  // A direction with less information than a σ of 1 km (or 1000 rad) is none:
-  // what is left of a free direction after the Schur complement's rounding.
-  constexpr double kLeast = 1e-6;
-  std::vector<int> kept;
-  for (int k = 0; k < 3; ++k) {
-    if (eig.eigenvalues()(k) > kLeast) kept.push_back(k);
-  }
-  basis->setZero(6, static_cast<int>(kept.size()));
-  covariance->setZero(static_cast<int>(kept.size()), static_cast<int>(kept.size()));
-  for (std::size_t c = 0; c < kept.size(); ++c) {
-    for (int a = 0; a < 3; ++a) (*basis)(kKept[a], static_cast<int>(c)) = eig.eigenvectors()(a, kept[c]);
-    (*covariance)(static_cast<int>(c), static_cast<int>(c)) = 1.0 / eig.eigenvalues()(kept[c]);
-  }
-}
-
-}  // namespace
 
 RegistrationConfig PriorMatchingConfig::DefaultRegistration() {
   RegistrationConfig r;
@@ -67,18 +25,22 @@ void PriorMatchingConfig::Validate() const {
   core::RequireInside("prior_matching", "search_sigmas", search_sigmas, kSigmas);
   core::RequireInside("prior_matching", "max_search_m", max_search_m, kSearch);
   core::RequireInside("prior_matching", "horizontal_sigma_m", horizontal_sigma_m, kHorizontal);
+  core::RequireInside("prior_matching", "datum_sigma_m", datum_sigma_m, kDatum);
   core::RequireInside("prior_matching", "gate_probability", gate_probability, kGate);
 }
 
 PriorMatcher::PriorMatcher(const PriorMatchingConfig& config, std::shared_ptr<const ElevationPrior> prior)
-    : config_(config), prior_(std::move(prior)), surface_(*prior_) {
+    : config_(config),
+      prior_(std::move(prior)),
+      surface_(*prior_),
+      cells_(prior_->north0_m, prior_->east0_m, prior_->spacing_m) {
   config_.Validate();
 }
 
-std::optional<PriorFix> PriorMatcher::AddScan(const PlacedScan& scan, double position_sigma_m) {
+std::optional<PriorFix> PriorMatcher::AddScan(const PlacedScan& scan, const std::function<double()>& position_sigma_m) {
   if (!scan.placed) return std::nullopt;
   if (window_start_ && scan.stamp - *window_start_ >= core::FromSeconds(config_.window_s)) {
-    PriorFix fix = Match(position_sigma_m);
+    PriorFix fix = Match(position_sigma_m());
     cells_.clear();
     middles_.clear();
     window_start_.reset();
@@ -87,15 +49,7 @@ std::optional<PriorFix> PriorMatcher::AddScan(const PlacedScan& scan, double pos
   if (!window_start_) window_start_ = scan.stamp;
   middles_.emplace_back(scan.mid_stamp, scan.X_NB_mid);
   // The local elevation model: the points' mean in each cell about a prior post.
-  const ElevationPrior& p = *prior_;
-  for (const Eigen::Vector3d& q : scan.placed->points_A) {
-    const int i = static_cast<int>(std::lround((q.y() - p.east0_m) / p.spacing_m));
-    const int j = static_cast<int>(std::lround((q.x() - p.north0_m) / p.spacing_m));
-    Cell& c = cells_[CellKey(i, j)];
-    ++c.count;
-    c.sum += q;
-    c.sum_z2 += q.z() * q.z();
-  }
+  cells_.Add(scan.placed->points_A);
   return std::nullopt;
 }
 
@@ -136,18 +90,11 @@ PriorFix PriorMatcher::Match(double position_sigma_m) const {
   fix.stamp = stamp;
   fix.X_NB_placed = X_NB;
   fix.basis.resize(6, 0);
-  // The local heights, sorted by post (the hash's order differs between library builds).
-  std::vector<std::pair<std::int64_t, const Cell*>> cells;
-  for (const auto& [key, c] : cells_) {
-    if (c.count >= config_.min_points_per_cell) cells.emplace_back(key, &c);
-  }
-  std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<Eigen::Vector3d> heights;
   double mean_variance = 0.0;  // of the cells' mean heights: their points' spread over their count
-  for (const auto& [key, c] : cells) {
-    const Eigen::Vector3d mean = c->sum / c->count;
-    heights.push_back(mean);
-    mean_variance += std::max(0.0, c->sum_z2 / c->count - mean.z() * mean.z()) / c->count;
+  for (const auto& [index, c] : cells_.Sorted(config_.min_points_per_cell)) {
+    heights.push_back(c->mean());
+    mean_variance += c->variance_z() / c->count;
   }
   fix.cells = static_cast<int>(heights.size());
   if (fix.cells < config_.min_cells) {
@@ -191,10 +138,18 @@ PriorFix PriorMatcher::Match(double position_sigma_m) const {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translation() = shift;
   fix.X_NB_measured = fix.registration.correction.inverse() * T * X_NB;
-  MarginaliseHorizontal(fix.registration, &fix.basis, &fix.covariance);
-  // The product's own misregistration, which no match removes: σ_h² on north and east.
-  const Eigen::MatrixXd horizontal = fix.basis.topRows<2>();
-  fix.covariance += config_.horizontal_sigma_m * config_.horizontal_sigma_m * horizontal.transpose() * horizontal;
+  // Every direction the terrain constrains is fused: the local model is the
+  // window's points placed on the filter's poses, so its offset and tilt
+  // against the prior are the pose's errors, the tilt among them (which an
+  // accelerometer bias otherwise hides until the vehicle turns: b/g).
+  fix.basis = fix.registration.basis;
+  fix.covariance = fix.registration.covariance;
+  // The product's own georeferencing, which no match removes: σ_h² on north
+  // and east, σ_d² on down, along the fused combinations.
+  Eigen::Matrix<double, 6, 6> product = Eigen::Matrix<double, 6, 6>::Zero();
+  product.diagonal().head<3>() << std::pow(config_.horizontal_sigma_m, 2), std::pow(config_.horizontal_sigma_m, 2),
+      std::pow(config_.datum_sigma_m, 2);
+  fix.covariance += fix.basis.transpose() * product * fix.basis;
   return fix;
 }
 

@@ -207,6 +207,8 @@ std::vector<BadInput> Catalogue() {
       SceneCase("SceneDurationNotANumber", "duration_s: 0.1", "duration_s: ten", "'ten'"),
       SceneCase("SceneUnknownPlanet", "planet: mars", "planet: venus", "venus"),
       SceneWith("SceneNegativeSeed", "seed: -3\n", "seed"),
+      SceneWith("SceneDemPostZero", "mapping: {dem_post_m: 0}\n", "dem_post_m"),
+      SceneWith("SceneDemMinPointsZero", "mapping: {dem_min_points: 0}\n", "dem_min_points"),
       SceneCase("SceneNoTerrain", "terrain:\n  generate: {size_m: [20, 20], resolution_m: 0.5}\n", "", "terrain"),
       SceneCase("SceneTerrainTwice", "generate: {size_m: [20, 20], resolution_m: 0.5}",
                 "generate: {size_m: [20, 20], resolution_m: 0.5}\n  dem: x.tif", "dem"),

@@ -1,6 +1,7 @@
 // Prior-map matching in a run: the UGV finds its local terrain in the orbital
-// prior and fuses north, east and yaw; on a bare plain it fuses nothing; the
-// fixes are the same on one thread or two and on a replay of its records.
+// prior and fuses its whole pose; on a bare plain only its height and tilt; the
+// fixes are the same on one thread or two and on a replay of its records, and
+// so is the refined DEM on one thread or two.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,12 +19,19 @@ using marssim::testing::ReadFile;
 using marssim::testing::ShortenedScene;
 using marssim::testing::TempDir;
 
-/// The rows of estimates/<v>_prior.csv: how many, how many fused, and their statuses.
+/// The rows of estimates/<v>_prior.csv: how many, how many fused, their
+/// statuses, and how many fix only the height and tilt (its ninth column, constrained, is 3).
 struct PriorLog {
-  int rows = 0, fused = 0, full = 0, free_yaw = 0, free_north_east_yaw = 0;
+  int rows = 0, fused = 0, full = 0, free_yaw = 0, free_north_east_yaw = 0, vertical_only = 0;
 };
 PriorLog ReadPriorLog(const std::string& path) {
   PriorLog log;
+  const std::string text = ReadFile(path);
+  for (std::size_t at = text.find('\n') + 1; at < text.size(); at = text.find('\n', at) + 1) {
+    std::size_t field = at;
+    for (int k = 0; k < 8; ++k) field = text.find(',', field) + 1;
+    log.vertical_only += text.compare(field, 2, "3,") == 0;
+  }
   for (const marssim::testing::FixRow& r : marssim::testing::ReadFixLog(path)) {
     log.full += r.status == "full";
     log.free_yaw += r.status == "degenerate: free yaw";
@@ -41,9 +49,9 @@ TEST(PriorMatchingRun, OnReliefTheFixesAreFusedAndHoldThePosition) {
   Simulation(ShortenedScene("ugv_traverse_prior.yaml", 90.0), dir / "run", false).WriteOutputs();
   const PriorLog log = ReadPriorLog(dir / "run/estimates/ugv_prior.csv");
   ASSERT_GE(log.rows, 8);
-  // Every match that fixes something passes the gate; north and east are fixed
-  // in at least half of the windows (the gentle relief often leaves yaw free).
-  EXPECT_EQ(log.fused, log.rows - log.free_north_east_yaw);
+  // Every match passes the gate (each fixes the height and tilt at least); north and east
+  // are fixed in at least half of the windows (the gentle relief often leaves yaw free).
+  EXPECT_EQ(log.fused, log.rows);
   EXPECT_GE(2 * (log.full + log.free_yaw), log.rows);
   const std::string summary = ReadFile(dir / "run/summary.json");
   const std::size_t at = summary.find("\"position_ate_rms_m\"");
@@ -51,7 +59,7 @@ TEST(PriorMatchingRun, OnReliefTheFixesAreFusedAndHoldThePosition) {
   EXPECT_LT(std::stod(summary.substr(summary.find(':', at) + 1)), 0.3);
 }
 
-TEST(PriorMatchingRun, OnABarePlainNothingIsFused) {
+TEST(PriorMatchingRun, OnABarePlainOnlyTheHeightAndTiltAreFused) {
   TempDir dir;
   SceneConfig config = LoadScene(marssim::testing::SourceDir() + "/scenes/plain_degenerate.yaml");
   config.duration_s = 60.0;
@@ -62,8 +70,9 @@ TEST(PriorMatchingRun, OnABarePlainNothingIsFused) {
   Simulation(BuildWorld(config), dir / "run", false).WriteOutputs();
   const PriorLog log = ReadPriorLog(dir / "run/estimates/ugv_prior.csv");
   ASSERT_GE(log.rows, 4);
-  EXPECT_EQ(log.fused, 0);
   EXPECT_EQ(log.free_north_east_yaw, log.rows);
+  EXPECT_EQ(log.vertical_only, log.rows);
+  EXPECT_EQ(log.fused, log.rows);
 }
 
 TEST(PriorMatchingRun, TheSameOnOneThreadOrTwoAndOnTheRecordsReplay) {
@@ -84,6 +93,10 @@ TEST(PriorMatchingRun, TheSameOnOneThreadOrTwoAndOnTheRecordsReplay) {
       EXPECT_TRUE(one == ReadFile(dir / (std::string("again/") + f))) << f;
     }
   }
+  // The refined DEM, mapped from the placed scans on the worker threads.
+  const std::string dem = ReadFile(dir / "1/maps/ugv_dem.tif");
+  EXPECT_GT(dem.size(), 10000u);
+  EXPECT_TRUE(dem == ReadFile(dir / "2/maps/ugv_dem.tif"));
 }
 
 }  // namespace marssim::app

@@ -247,7 +247,7 @@ TEST(NavigationFilter, AStraightDriveLeavesTheHeadingAsUncertainAsTheAlignmentDi
 
 namespace marssim::estimation {
 
-TEST(NavigationFilter, AnAnchorChangesNoEstimateOfTheSixteenStates) {
+TEST(NavigationFilter, AnAnchorChangesNoEstimateOfTheStates) {
   // The anchor rides beside the filter: the same intervals and aids give the
   // same solution and covariance with or without it (to rounding).
   const core::LocalGravity gravity(core::Mars(), 0.3, 0.0);
@@ -273,6 +273,48 @@ TEST(NavigationFilter, AnAnchorChangesNoEstimateOfTheSixteenStates) {
   // its correlation with the states they see: its variances never grow.
   EXPECT_LE((anchored.anchor_covariance().diagonal() - anchor_at_start.diagonal()).maxCoeff(), 1e-15);
   EXPECT_LT(anchored.anchor_covariance().trace(), anchor_at_start.trace());
+}
+
+// A vehicle standing level at O swings its heading ±90° every 20 s on a gyro
+// whose z scale factor is 0.4 % off (no bias, no noise). A turn of Δψ grows the
+// heading's σ by σ_s·|Δψ|, and heading fixes (0.01°, each second) find the
+// scale factor: the swings tell it from a bias, which a constant rate would not.
+TEST(NavigationFilter, TurnsWithHeadingFixesFindTheGyroScaleFactor) {
+  const core::LocalGravity gravity(core::Mars(), 0.3, 0.0);
+  ImuNoiseFigures fig;
+  fig.gyro_scale_factor = 0.005;
+  const Motion swing{[](double t) { return core::RotZ(0.5 * M_PI * std::sin(2.0 * M_PI * t / 20.0)); },
+                     [](double) { return Eigen::Vector3d::Zero(); }};
+  const double tau = 0.005, true_scale = 0.004, fix_sigma = 0.01 * kDeg;
+  NavigationFilter::StateVector sigma = NavigationFilter::StateVector::Constant(1e-6);
+  sigma.segment<3>(NavigationFilter::kGyroScale).setConstant(fig.gyro_scale_factor);
+  InertialState s;
+  NavigationFilter filter(gravity, fig, s, sigma.cwiseAbs2().asDiagonal());
+  auto heading_variance = [&filter] {
+    const Eigen::Matrix3d C_NU = filter.state().q_NU.toRotationMatrix();
+    return (C_NU * filter.covariance().block<3, 3>(NavigationFilter::kAttitude, NavigationFilter::kAttitude) *
+            C_NU.transpose())(2, 2);
+  };
+  for (int k = 0; k < static_cast<int>(60.0 / tau); ++k) {
+    ImuIncrement raw = IdealIncrement(swing, gravity, k * tau, tau, 2);
+    raw.dtheta_rad.z() *= 1.0 + true_scale;
+    filter.Propagate(raw);
+    const double t = (k + 1) * tau;
+    if (k + 1 == static_cast<int>(5.0 / tau)) {  // the first quarter swing, 90°, before any fix
+      EXPECT_NEAR(std::sqrt(heading_variance()), fig.gyro_scale_factor * 0.5 * M_PI, 1e-4);
+    }
+    if (t < 5.0 || (k + 1) % 200 != 0) continue;
+    const Eigen::Matrix3d C_NU = filter.state().q_NU.toRotationMatrix();
+    const Eigen::Vector3d psi_N = C_NU * AttitudeError(swing.R_NU(t), filter.state().q_NU);
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(1, NavigationFilter::kStates);
+    H.block<1, 3>(0, NavigationFilter::kAttitude) = C_NU.row(2);
+    filter.Update(Eigen::VectorXd::Constant(1, psi_N.z()), H, Eigen::MatrixXd::Constant(1, 1, fix_sigma * fix_sigma));
+  }
+  const double estimated = filter.gyro_scale_factor().z();
+  const double scale_sigma = std::sqrt(filter.covariance()(NavigationFilter::kGyroScale + 2, NavigationFilter::kGyroScale + 2));
+  std::printf("z scale factor %.5f (true %.5f), 1σ %.5f\n", estimated, true_scale, scale_sigma);
+  EXPECT_LT(scale_sigma, 0.1 * fig.gyro_scale_factor);
+  EXPECT_NEAR(estimated, true_scale, 3.0 * scale_sigma + 1e-5);
 }
 
 }  // namespace marssim::estimation

@@ -53,9 +53,12 @@ std::vector<PlacedScan> Scans(double (*height)(double, double), int count, core:
   return scans;
 }
 
-Eigen::Isometry3d Error(double north_m, double east_m, double yaw_deg) {
+Eigen::Isometry3d Error(double north_m, double east_m, double yaw_deg, double tilt_north_deg = 0.0, double tilt_east_deg = 0.0) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X.linear() = (Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(tilt_east_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(tilt_north_deg * M_PI / 180.0, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
   X.translation() = Eigen::Vector3d(north_m, east_m, 0.3);
   return X;
 }
@@ -64,7 +67,7 @@ Eigen::Isometry3d Error(double north_m, double east_m, double yaw_deg) {
 PriorFix Match(PriorMatcher& m, const std::vector<PlacedScan>& scans, double sigma_m) {
   std::optional<PriorFix> fix;
   for (const PlacedScan& s : scans) {
-    if (auto f = m.AddScan(s, sigma_m)) fix = std::move(f);
+    if (auto f = m.AddScan(s, [sigma_m] { return sigma_m; })) fix = std::move(f);
   }
   EXPECT_TRUE(fix.has_value());
   return fix.value_or(PriorFix{});
@@ -79,24 +82,34 @@ PriorMatchingConfig Config() {
 }  // namespace
 
 TEST(PriorMatcher, FindsTheWindowInThePriorAndMeasuresTheTruePose) {
-  for (const Eigen::Isometry3d& error : {Error(0.3, -0.2, 0.3), Error(-2.6, 1.7, -0.5), Error(0.0, 0.0, 0.0)}) {
+  for (const Eigen::Isometry3d& error : {Error(0.3, -0.2, 0.3, 0.8, -0.5), Error(-2.6, 1.7, -0.5), Error(0.0, 0.0, 0.0)}) {
     PriorMatcher m(Config(), Prior(Relief));
     const PriorFix fix = Match(m, Scans(Relief, 81, 0, error, 3), 1.5);
-    ASSERT_EQ(fix.basis.cols(), 3) << fix.status;
-    // The measured pose is the truth (O, level, heading north), in north, east and yaw.
+    ASSERT_EQ(fix.basis.cols(), 6) << fix.status;
+    // The measured pose is the truth (O, level, heading north).
     EXPECT_NEAR(fix.X_NB_measured.translation().x(), 0.0, 0.03) << fix.status;
     EXPECT_NEAR(fix.X_NB_measured.translation().y(), 0.0, 0.03);
     const Eigen::Matrix3d R = fix.X_NB_measured.linear();
     EXPECT_NEAR(std::atan2(R(1, 0), R(0, 0)) * 180.0 / M_PI, 0.0, 0.03);
+    EXPECT_NEAR(fix.X_NB_measured.translation().z(), 0.0, 0.01);
+    EXPECT_NEAR(std::acos(std::min(1.0, R(2, 2))) * 180.0 / M_PI, 0.0, 0.02);  // level: the tilt error is measured
     EXPECT_EQ(fix.stamp, 40 * kScan + kScan / 2);  // the window's middle scan's middle beam
   }
 }
 
-TEST(PriorMatcher, AFlatPriorFixesNothing) {
+TEST(PriorMatcher, AFlatPriorFixesTheHeightAndTiltAndNothingElse) {
   PriorMatcher m(Config(), Prior(Flat));
-  const PriorFix fix = Match(m, Scans(Flat, 81, 0, Error(0.3, -0.2, 0.3), 3), 1.0);
-  EXPECT_EQ(fix.basis.cols(), 0);
-  EXPECT_NE(fix.status.find("degenerate"), std::string::npos) << fix.status;
+  const PriorFix fix = Match(m, Scans(Flat, 81, 0, Error(0.3, -0.2, 0.3, -0.6, 0.4), 3), 1.0);
+  EXPECT_EQ(fix.status, "degenerate: free x, y, yaw");
+  ASSERT_EQ(fix.basis.cols(), 3);
+  // The basis spans down and the rotations about north and east, with no more
+  // than traces of north, east and yaw: the local model's noise tilts its
+  // planes a little, so its normal leans off the vertical by about a percent.
+  const Eigen::MatrixXd B = fix.basis.colwise().normalized();
+  for (int k : {0, 1, 5}) EXPECT_LT(B.row(k).norm(), 0.02) << k;
+  EXPECT_NEAR(fix.X_NB_measured.translation().z(), 0.0, 0.01);
+  const Eigen::Matrix3d R = fix.X_NB_measured.linear();
+  EXPECT_NEAR(std::acos(std::min(1.0, R(2, 2))) * 180.0 / M_PI, 0.0, 0.02);
 }
 
 }  // namespace marssim::estimation

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "marssim/core/interval.hpp"
 #include "marssim/core/yaml_override.hpp"
 #include "marssim/estimation/laser_odometry.hpp"
 #include "marssim/estimation/prior_matching.hpp"
@@ -130,6 +131,11 @@ struct NavigationSceneConfig {
   double alignment_s = 10.0;       // standing still at the start: hold the first mission waypoint this long
   double position_sigma_m = 0.1;   // 1σ of the known start position, per axis
   double heading_sigma_deg = 1.0;  // 1σ of the known start heading
+  /// The filter estimates the gyros' scale factors (from the IMU's datasheet
+  /// σ). They show only through an absolute heading aid: without one (wheels
+  /// and non-holonomic constraints alone) estimating them from weak evidence
+  /// costs accuracy (README), so they stay at zero unless asked for.
+  bool estimate_gyro_scale = false;
   /// Laser odometry against the vehicle's own map aids the filter (the key
   /// `laser_odometry`; absent: the lasers only map).
   std::optional<estimation::LaserOdometryConfig> laser_odometry;
@@ -167,6 +173,14 @@ struct EvaluationConfig {
   std::size_t sample_max_points = 20'000'000;
 };
 
+/// The refined DEM mapped from each vehicle's placed scans (scene keys
+/// mapping.dem_post_m and mapping.dem_min_points; maps/<vehicle>_dem.tif).
+struct RefinedDemConfig {
+  double post_m = 0.25;  // post spacing [m]; posts sit at multiples of it in map coordinates
+  int min_points = 3;    // a post whose cell took fewer points is no-data
+  static constexpr core::Interval kPost{0.01, 100.0};
+};
+
 struct SceneConfig {
   std::string file;                 // path of the scene file
   std::vector<core::YamlOverride> overrides;  // `--set KEY=VALUE`, applied in order over the file
@@ -182,6 +196,7 @@ struct SceneConfig {
   std::vector<MeshConfig> meshes;
   std::vector<VehicleConfig> vehicles;
   estimation::OccupancyMapConfig mapping;
+  RefinedDemConfig dem;
   EvaluationConfig evaluation;
   std::optional<render::FrameSpec> frames;  // PNG frames written to OUT/frames/ during `marssim run`
 };

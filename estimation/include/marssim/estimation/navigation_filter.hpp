@@ -17,6 +17,9 @@ struct ImuNoiseFigures {
   double accel_bias_instability = 0.0;   // [m/s²]
   double gyro_turn_on_bias = 0.0;        // bias repeatability, 1σ [rad/s]
   double accel_turn_on_bias = 0.0;       // [m/s²]
+  /// The gyros' scale-factor error, 1σ [−] (ADIS16488: ±0.5 %): a 90° turn
+  /// with 0.5 % of error leaves 0.45° in the heading, which only aids can see.
+  double gyro_scale_factor = 0.0;
   /// Each in-run bias is carried as a random walk that spreads by the bias
   /// instability B over the time T: power spectral density 2·B²/T, whose Allan
   /// deviation is B·√(2τ/3T) (a designer's choice that covers a Gauss–Markov
@@ -35,7 +38,8 @@ struct ImuNoiseFigures {
 /// in a local tangent plane), as aids and users see it: δx = x_true − x_estimate for
 ///   δp (0–2) and δv (3–5) in N, ψ (6–8) the attitude error in the IMU's own
 ///   axes, C_NU,true = C_NU,estimate·exp([ψ×]), δb_g (9–11) and δb_a (12–14) the
-///   IMU biases in U, and δb_h (15) the barometric altitude's bias [m].
+///   IMU biases in U, δb_h (15) the barometric altitude's bias [m], and δs_g
+///   (16–18) the gyros' scale-factor errors, ω̃ = (1 + s_g)∘ω + b_g per axis.
 /// Inside, the filter keeps the right-invariant error of the pose and velocity
 /// (Barrau & Bonnabel 2017): X_true = exp(ξ)·X̂, to first order
 ///   ψ_N = C_NU·ψ, ξ_v = δv + [v̂×]·ψ_N, ξ_p = δp + [p̂×]·ψ_N (p̂ from O),
@@ -47,8 +51,9 @@ struct ImuNoiseFigures {
 /// 2010, which with errors in U made the heading falsely certain on straight drives).
 class NavigationFilter {
  public:
-  static constexpr int kStates = 16;
+  static constexpr int kStates = 19;
   static constexpr int kPosition = 0, kVelocity = 3, kAttitude = 6, kGyroBias = 9, kAccelBias = 12, kBaroBias = 15;
+  static constexpr int kGyroScale = 16;
   using StateVector = Eigen::Matrix<double, kStates, 1>;
   using Covariance = Eigen::Matrix<double, kStates, kStates>;
 
@@ -59,18 +64,20 @@ class NavigationFilter {
                    const Eigen::Vector3d& initial_gyro_bias = Eigen::Vector3d::Zero(),
                    const Eigen::Vector3d& initial_accel_bias = Eigen::Vector3d::Zero());
 
-  /// One IMU interval, the raw increments in U: corrected by the estimated biases,
-  /// integrated by the INS; the covariance follows the invariant error dynamics
-  ///  ψ̇_N = −[ω_IN×]·ψ_N − C·δb_g,
-  ///  ξ̇_v = ([g×] + 2[ω_IN×][v̂×] − 2[(ω_IN×v̂)×] − [v̂×][ω_IN×] − G·[p̂×])·ψ_N + G·ξ_p − 2[ω_IN×]·ξ_v − [v̂×]·C·δb_g − C·δb_a,
-  ///  ξ̇_p = ξ_v − [p̂×][ω_IN×]·ψ_N − [p̂×]·C·δb_g
+  /// One IMU interval, the raw increments in U: corrected by the estimated biases
+  /// and scale factors, ω = (ω̃ − b_g)/(1 + s_g), integrated by the INS; the
+  /// covariance follows the invariant error dynamics, with δω = δb_g + Ω·δs_g
+  /// the rate's error (Ω = diag(ω_U); Groves eq. 14.18):
+  ///  ψ̇_N = −[ω_IN×]·ψ_N − C·δω,
+  ///  ξ̇_v = ([g×] + 2[ω_IN×][v̂×] − 2[(ω_IN×v̂)×] − [v̂×][ω_IN×] − G·[p̂×])·ψ_N + G·ξ_p − 2[ω_IN×]·ξ_v − [v̂×]·C·δω − C·δb_a,
+  ///  ξ̇_p = ξ_v − [p̂×][ω_IN×]·ψ_N − [p̂×]·C·δω
   /// (Groves eq. 14.63 to 14.71 with N fixed to the planet, rewritten for
   /// ξ = J⁻¹·δx; G = ∂g/∂p; C = C_NU, or while still the attitude the stop
   /// began with — see Still), discretised to second order in the interval.
   void Propagate(const ImuIncrement& raw);
 
   /// A measurement z = h(x) + noise given as its residual y = z − h(x̂), its
-  /// Jacobian H = ∂h/∂δx (m × 16, in the error state above) and its noise
+  /// Jacobian H = ∂h/∂δx (m × kStates, in the error state above) and its noise
   /// covariance R. Applies the correction (Joseph form) from the left, X̂ ← exp(ξ̂)·X̂. Returns the
   /// normalised innovation squared yᵀS⁻¹y, which a gate may compare with χ²(m).
   double Update(const Eigen::VectorXd& residual, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R);
@@ -83,7 +90,7 @@ class NavigationFilter {
   /// correlated with it: a stochastic clone, Roumeliotis & Burdick 2002), so
   /// that a registration measures ξ − ζ, the drift since the map, and never
   /// makes the filter surer of its position than the map is. ζ is carried
-  /// beside the 16 states (its covariance and cross-covariance), corrected by
+  /// beside the kStates states (its covariance and cross-covariance), corrected by
   /// every update through that correlation; a new anchor replaces the old one.
   void AnchorMap();
   bool anchored() const { return anchored_; }
@@ -93,7 +100,7 @@ class NavigationFilter {
   /// Adds `Q` to ζ's covariance: what laying down new map costs (the map's own drift).
   void DiffuseAnchor(const Eigen::Matrix<double, 6, 6>& Q);
   /// A measurement given in the filter's own error coordinates: H_invariant
-  /// (m × 16) on the invariant error ξ (ξ_p, ξ_v, ψ_N, biases) and H_anchor
+  /// (m × kStates) on the invariant error ξ (ξ_p, ξ_v, ψ_N, biases, scale factors) and H_anchor
   /// (m × 6) on ζ. Returns the NIS; one above `gate` changes nothing.
   double UpdateInvariant(const Eigen::VectorXd& residual, const Eigen::MatrixXd& H_invariant,
                          const Eigen::MatrixXd& H_anchor, const Eigen::MatrixXd& R,
@@ -106,6 +113,7 @@ class NavigationFilter {
   const Eigen::Vector3d& gyro_bias() const { return b_g_; }
   const Eigen::Vector3d& accel_bias() const { return b_a_; }
   double baro_bias() const { return b_h_; }
+  const Eigen::Vector3d& gyro_scale_factor() const { return s_g_; }
   /// The last interval's bias-corrected angular rate ω_IU_U and specific force f_U.
   const Eigen::Vector3d& angular_rate_U() const { return w_U_; }
   const Eigen::Vector3d& specific_force_U() const { return f_U_; }
@@ -124,6 +132,7 @@ class NavigationFilter {
   Covariance P_;
   Eigen::Vector3d b_g_ = Eigen::Vector3d::Zero(), b_a_ = Eigen::Vector3d::Zero();
   double b_h_ = 0.0;
+  Eigen::Vector3d s_g_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d w_U_ = Eigen::Vector3d::Zero(), f_U_ = Eigen::Vector3d::Zero();
   bool still_ = false;
   Eigen::Matrix3d still_C_NU_ = Eigen::Matrix3d::Identity();  // the attitude a still spell began with
@@ -132,7 +141,7 @@ class NavigationFilter {
   Eigen::Matrix<double, kStates, 6> C_K_ = Eigen::Matrix<double, kStates, 6>::Zero();  // cov(ξ, ζ)
   Eigen::Matrix<double, 6, 6> P_K_ = Eigen::Matrix<double, 6, 6>::Zero();
   Covariance StandardFromInvariant() const;
-  /// Applies the error-state correction (the 16 states, then ζ's six if anchored).
+  /// Applies the error-state correction (the kStates states, then ζ's six if anchored).
   void Reset(const Eigen::VectorXd& dx);
 };
 

@@ -2,17 +2,19 @@
 // Absolute fixes from an orbital prior map: the vehicle grids the terrain its
 // placed scans saw over a window into a local elevation model at the prior's
 // posts, finds it in the prior (a coarse search, then point-to-plane
-// registration), and measures its horizontal position and heading in N.
+// registration), and measures its pose in N: position, tilt and heading, in
+// the directions the terrain constrains.
 #include <Eigen/Geometry>
 
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <string>
-#include <unordered_map>
 
 #include "marssim/core/interval.hpp"
 #include "marssim/core/time.hpp"
+#include "marssim/estimation/height_cells.hpp"
 #include "marssim/estimation/prior_map.hpp"
 #include "marssim/estimation/scan_placer.hpp"
 #include "marssim/estimation/scan_registration.hpp"
@@ -33,6 +35,9 @@ struct PriorMatchingConfig {
   /// The product's stated horizontal (georeferencing) accuracy, 1σ: what no
   /// match can remove, added to every fix's position.
   double horizontal_sigma_m = 0.1;
+  /// Its vertical datum's accuracy, 1σ, added to every fix's height: the
+  /// prior's elevations are heights in N, so the match fixes the vehicle's too.
+  double datum_sigma_m = 0.05;
   double gate_probability = 0.999;  // as laser odometry's: a fix less likely than this is refused
   /// Registration of the prior's posts onto the local elevation model. A
   /// local cell's mean height differs from the prior's post by the relief
@@ -42,7 +47,7 @@ struct PriorMatchingConfig {
   RegistrationConfig registration = DefaultRegistration();
   static RegistrationConfig DefaultRegistration();
   static constexpr core::Interval kWindow{0.5, 3600.0}, kPoints{1, 1e6}, kCells{6, 1e9}, kSigmas{0.1, 100.0};
-  static constexpr core::Interval kSearch{0.0, 10000.0}, kHorizontal{0.0, 1000.0}, kGate{0.5, 1.0 - 1e-12};
+  static constexpr core::Interval kSearch{0.0, 10000.0}, kHorizontal{0.0, 1000.0}, kDatum{0.0, 1000.0}, kGate{0.5, 1.0 - 1e-12};
   void Validate() const;  // core::InputError naming the key
 };
 
@@ -54,9 +59,9 @@ struct PriorFix {
   Eigen::Vector2d coarse_m = Eigen::Vector2d::Zero();  // the coarse search's offset (north, east)
   Registration registration;       // of the prior's posts onto the coarse-shifted local heights
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // where the registration linearised: the placed position, shifted
-  /// The fix: z = basisᵀ·δ (δ about `center`, combinations
-  /// of north, east and yaw only) with `covariance`; no columns when the
-  /// prior constrains none of them there.
+  /// The fix: z = basisᵀ·δ (δ about `center`, the directions the registration
+  /// constrained) with `covariance`, the product's georeferencing σ included;
+  /// no columns when the prior constrains none there.
   Eigen::Isometry3d X_NB_measured = Eigen::Isometry3d::Identity();
   Eigen::Matrix<double, 6, Eigen::Dynamic> basis;
   Eigen::MatrixXd covariance;
@@ -72,16 +77,12 @@ class PriorMatcher {
   /// A scan placed on the vehicle's poses in N (unplaced ones are skipped). A
   /// scan stamped window_s or more after the window's first closes the window
   /// and is left out of it; the window's match is returned, searched within
-  /// search_sigmas·`position_sigma_m` (the filter's horizontal σ) of its place.
+  /// search_sigmas·`position_sigma_m()` (the filter's horizontal σ, asked for
+  /// only then) of its place.
   /// The next window begins with the next scan, placed after the fix was offered.
-  std::optional<PriorFix> AddScan(const PlacedScan& scan, double position_sigma_m);
+  std::optional<PriorFix> AddScan(const PlacedScan& scan, const std::function<double()>& position_sigma_m);
 
  private:
-  struct Cell {
-    int count = 0;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    double sum_z2 = 0.0;
-  };
   PriorFix Match(double position_sigma_m) const;
   /// The offset (north, east) and height shift that best fit the heights to
   /// the prior within ±radius, on the prior's posts.
@@ -93,7 +94,7 @@ class PriorMatcher {
   PriorMatchingConfig config_;
   std::shared_ptr<const ElevationPrior> prior_;
   PriorSurface surface_;
-  std::unordered_map<std::int64_t, Cell> cells_;
+  HeightCells cells_;  // the window's points about the prior's posts
   std::optional<core::Time> window_start_;
   std::vector<std::pair<core::Time, Eigen::Isometry3d>> middles_;  // each scan's middle beam and its pose
 };

@@ -35,8 +35,8 @@ std::vector<std::pair<CellIndex, const HeightCell*>> HeightCells::Sorted(int min
   std::vector<std::pair<CellIndex, const HeightCell*>> sorted;
   sorted.reserve(kept.size());
   for (const auto& [key, c] : kept) {
-    sorted.emplace_back(CellIndex(static_cast<std::int32_t>(static_cast<std::uint32_t>(key)),
-                                  static_cast<std::int32_t>(key >> 32)), c);
+    const std::int64_t row = (key - static_cast<std::uint32_t>(key)) / (std::int64_t{1} << 32);
+    sorted.emplace_back(CellIndex(static_cast<std::int32_t>(static_cast<std::uint32_t>(key)), static_cast<std::int32_t>(row)), c);
   }
   return sorted;
 }

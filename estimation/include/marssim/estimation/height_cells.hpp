@@ -51,7 +51,9 @@ class HeightCells {
   Rasters Raster(int min_points) const;
 
  private:
-  static std::int64_t Key(int i, int j) { return (static_cast<std::int64_t>(j) << 32) ^ static_cast<std::uint32_t>(i); }
+  /// j·2³² + the column's 32 bits: rows in order, negative ones too (a
+  /// multiplication, since shifting a negative value left is undefined).
+  static std::int64_t Key(int i, int j) { return static_cast<std::int64_t>(j) * (std::int64_t{1} << 32) + static_cast<std::uint32_t>(i); }
   double north0_m_, east0_m_, spacing_m_;
   std::unordered_map<std::int64_t, HeightCell> cells_;
 };

@@ -14,32 +14,34 @@ namespace {
 /// The N offset of the post nearest O when posts sit at multiples of `s` in map coordinates.
 double PostOffset(double origin_m, double s) { return s * std::round(origin_m / s) - origin_m; }
 
-/// The height above O of the top truth surface at each post (NaN where none
-/// is within reach): a ray cast straight down from above the post's height,
-/// whether the DEM's or the terrain's (a post placed far too low).
-std::vector<float> TruthTops(const World& w, const estimation::ElevationPrior& g) {
+/// The height above O of the top truth surface at each of the DEM's valid
+/// posts (NaN where none is within reach): a ray cast straight down from above
+/// the post's height, whether the DEM's or the terrain's (a post placed far
+/// too low). Empty posts get no ray: on a square traverse they are most of
+/// the bounding box.
+std::vector<float> TruthTops(const World& w, const estimation::ElevationPrior& g, const std::vector<std::size_t>& posts) {
   const Eigen::Vector3d& o = w.frame.origin_M();
-  const std::size_t n = g.height_m.size();
+  const std::size_t n = posts.size();
   std::vector<float> top(n, std::numeric_limits<float>::quiet_NaN());
   constexpr std::size_t kChunk = 1 << 14;
   constexpr double kAbove_m = 100.0;
   core::ParallelFor((n + kChunk - 1) / kChunk, [&](std::size_t c) {
-    const std::size_t k0 = c * kChunk, k1 = std::min(n, k0 + kChunk);
+    const std::size_t m0 = c * kChunk, m1 = std::min(n, m0 + kChunk);
     terrain::RayBatch rays;
-    rays.Resize(k1 - k0);
-    std::vector<double> start(k1 - k0);  // height above O each ray starts at
-    for (std::size_t k = k0; k < k1; ++k) {
+    rays.Resize(m1 - m0);
+    std::vector<double> start(m1 - m0);  // height above O each ray starts at
+    for (std::size_t m = m0; m < m1; ++m) {
+      const std::size_t k = posts[m];
       const int i = static_cast<int>(k % g.columns), j = static_cast<int>(k / g.columns);
       const double north = g.north0_m + j * g.spacing_m, east = g.east0_m + i * g.spacing_m;
       const std::optional<double> terrain = w.grid->ElevationAt(o.x() + east, o.y() + north);
-      const double dem = g.height_m[k] == g.height_m[k] ? g.height_m[k] : 0.0;  // a ray for an empty post too, not scored
-      start[k - k0] = std::max(dem, terrain ? *terrain - o.z() : dem) + kAbove_m;
-      rays.Set(k - k0, Eigen::Vector3d(north, east, -start[k - k0]), Eigen::Vector3d::UnitZ(), 2.0 * kAbove_m);
+      start[m - m0] = std::max<double>(g.height_m[k], terrain ? *terrain - o.z() : g.height_m[k]) + kAbove_m;
+      rays.Set(m - m0, Eigen::Vector3d(north, east, -start[m - m0]), Eigen::Vector3d::UnitZ(), 2.0 * kAbove_m);
     }
     w.scene->Cast(rays);
-    for (std::size_t k = k0; k < k1; ++k) {
-      const float t = rays.t_hit[k - k0];
-      if (std::isfinite(t)) top[k] = static_cast<float>(start[k - k0] - t);
+    for (std::size_t m = m0; m < m1; ++m) {
+      const float t = rays.t_hit[m - m0];
+      if (std::isfinite(t)) top[m] = static_cast<float>(start[m - m0] - t);
     }
   });
   return top;
@@ -66,11 +68,15 @@ DemFigures RefinedDem::Write(const std::string& path) const {
   terrain::WriteRaster(path, georef, g.columns, g.rows,
                        {{"elevation_m", std::move(elevation)}, {"point_count", r.count}, {"height_sigma_m", r.sigma_m}});
 
-  const std::vector<float> top = TruthTops(w_, g);
+  std::vector<std::size_t> posts;
+  for (std::size_t k = 0; k < g.height_m.size(); ++k)
+    if (std::isfinite(g.height_m[k])) posts.push_back(k);
+  const std::vector<float> top = TruthTops(w_, g, posts);
   double sum = 0.0, sum2 = 0.0, prior_sum2 = 0.0;
-  for (std::size_t k = 0; k < top.size(); ++k) {
-    if (!(g.height_m[k] == g.height_m[k]) || !(top[k] == top[k])) continue;
-    const double e = g.height_m[k] - top[k];
+  for (std::size_t m = 0; m < posts.size(); ++m) {
+    const std::size_t k = posts[m];
+    if (!std::isfinite(top[m])) continue;
+    const double e = g.height_m[k] - top[m];
     ++f.posts;
     sum += e;
     sum2 += e * e;
@@ -79,7 +85,7 @@ DemFigures RefinedDem::Write(const std::string& path) const {
     const int i = static_cast<int>(k % g.columns), j = static_cast<int>(k / g.columns);
     const std::optional<double> prior = w_.prior_M->ElevationAt(georef.west_m + i * s, georef.south_m + j * s);
     if (!prior) continue;
-    const double ep = *prior - o.z() - top[k];
+    const double ep = *prior - o.z() - top[m];
     ++f.prior_posts;
     prior_sum2 += ep * ep;
   }

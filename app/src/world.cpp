@@ -166,9 +166,15 @@ vehicles::VehicleSpec MissionSpec(const World& w, const VehicleConfig& v) {
     GroundOrThrow(*w.grid, m.east_m, m.north_m, "vehicle '" + v.name + "': mission waypoint " + std::to_string(i));
     spec.mission.push_back({Eigen::Vector2d(m.east_m - o.x(), m.north_m - o.y()), m.speed_mps, m.agl_m, m.hold_s});
   }
-  // Start facing the first leg.
-  if (v.mission.size() > 1) {
-    spec.start_yaw_rad = std::atan2(v.mission[1].east_m - v.mission[0].east_m, v.mission[1].north_m - v.mission[0].north_m);
+  // Start facing the first leg that goes somewhere on the ground: a quadrotor's
+  // first leg is often its climb, and turning after it would waste the heading
+  // its alignment holds (pilots.cpp, YawRateCommand).
+  for (std::size_t i = 1; i < v.mission.size(); ++i) {
+    const double de = v.mission[i].east_m - v.mission[i - 1].east_m;
+    const double dn = v.mission[i].north_m - v.mission[i - 1].north_m;
+    if (std::hypot(de, dn) < 0.01) continue;  // a climb, a descent or a second hold
+    spec.start_yaw_rad = std::atan2(de, dn);
+    break;
   }
   if (v.kind == "ugv") {
     const double slope = vehicles::UgvStartSlopeDeg(vehicles::TerrainSurface(*w.grid, w.frame), spec);

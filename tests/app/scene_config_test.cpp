@@ -6,6 +6,7 @@
 
 #include "marssim/app/world.hpp"
 #include "marssim/core/error.hpp"
+#include "marssim/core/rotation.hpp"
 #include "test_support.hpp"
 
 namespace marssim::app {
@@ -56,6 +57,21 @@ TEST(SceneConfig, EveryShippedSceneLoadsAndBuilds) {
     ++count;
   }
   EXPECT_GE(count, 2);
+}
+
+// A quadrotor's first leg is often its climb, straight up: it starts facing
+// the first leg that goes somewhere over the ground, not north (the climb's
+// heading is undefined), so that it need not turn once in the air.
+TEST(SceneConfig, AQuadrotorWhoseFirstLegIsItsClimbStartsFacingItsFirstLegOverTheGround) {
+  const std::string uav = Replace(kMinimal, R"(    kind: ugv
+    trajectory: [{t_s: 0, east_north_m: [10, 10]}])", R"(    kind: uav
+    mission:
+      - {east_north_m: [5, 5], hold_s: 1}
+      - {east_north_m: [5, 5], agl_m: 5}
+      - {east_north_m: [15, 5], agl_m: 5})");
+  const World w = BuildWorld(ParseScene(Replace(uav, "mount: turret", "mount: uav_vertical"), "s.yaml"));
+  ASSERT_TRUE(w.vehicles[0].mission);
+  EXPECT_NEAR(w.vehicles[0].mission->start_yaw_rad, core::kPi / 2, 1e-12);  // east, from north
 }
 
 TEST(SceneConfig, MinimalSceneGetsDefaults) {

@@ -219,6 +219,46 @@ TEST(Quadrotor, SameMissionTwiceGivesIdenticalTruth) {
   }
 }
 
+/// Heading from north toward east, in [−90°, 270°), so that north and south lanes
+/// and the turns between them read without a wrap.
+double HeadingDeg(const Waypoint& w) {
+  const double yaw = core::RadToDeg(core::YawPitchRollFromRotation(w.X_NB.linear())[0]);
+  return yaw < -90.0 ? yaw + 360.0 : yaw;
+}
+
+// A lawnmower's lane change: north, a short leg east, then south. The yaw
+// torque is capped (the rotors' drag torque is small), and a PD loop under the
+// cap swung 60° past its heading; the velocity loop's integral, run on through
+// the turn's saturated tilt, wound up and weaved the vehicle ±2 m about its
+// next lane. Both stay settled now.
+TEST(Quadrotor, TurnsOntoItsNextLaneWithoutOvershootingTheHeadingOrTheLane) {
+  Scene scene(TiltedPlane(0.0, 0.0), core::Mars());
+  VehicleSpec s;
+  s.name = "quad";
+  s.params = QuadrotorPreset("mars_quad");
+  s.start_yaw_rad = 0.0;  // north
+  s.mission = {MissionWaypoint{Eigen::Vector2d(-8, -15), 2.0, 5.0}, MissionWaypoint{Eigen::Vector2d(-8, 15), 2.0, 5.0},
+               MissionWaypoint{Eigen::Vector2d(2, 15), 2.0, 5.0}, MissionWaypoint{Eigen::Vector2d(2, -15), 2.0, 5.0}};
+  const VehicleRun run = SimulateMissions(scene.world, {s}, 60.0, 500.0)[0];
+  ASSERT_TRUE(run.faults.empty());
+  double lowest = 1e9, highest = -1e9, lane_error = 0.0;
+  bool on_last_lane = false;
+  for (const Waypoint& w : run.truth) {
+    const double h = HeadingDeg(w);
+    lowest = std::min(lowest, h);
+    highest = std::max(highest, h);
+    // N is north-east-down about the DEM's centre: the last lane runs at east 2 m.
+    const Eigen::Vector3d p = w.X_NB.translation();
+    on_last_lane = on_last_lane || h > 170.0;
+    if (on_last_lane && p.x() < 8.0 && p.x() > -8.0) lane_error = std::max(lane_error, std::abs(p.y() - 2.0));
+  }
+  std::printf("heading %.2f° … %.2f°, largest cross-track on the last lane %.3f m\n", lowest, highest, lane_error);
+  EXPECT_GT(lowest, -3.0);
+  EXPECT_LT(highest, 183.0);
+  EXPECT_TRUE(on_last_lane);
+  EXPECT_LT(lane_error, 0.2);
+}
+
 TEST(Ugv, BadParametersNameTheVehicle) {
   UgvParams p;
   p.chassis_mass_kg = 0;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "marssim/core/rotation.hpp"
+
 namespace marssim::vehicles {
 namespace {
 
@@ -18,6 +20,11 @@ Eigen::Matrix3d FluAxes(const Eigen::Matrix3d& R_WB) {
 }
 
 constexpr double kUgvArriveM = 0.15, kQuadArriveM = 0.3;  // a leg's end is reached within this
+// The quadrotor's attitude loop, τ = J·(−k_R·e_R − k_ω·ω) (Lee et al. 2010):
+// ω_n = √50 = 7.1 rad/s, damping 12/(2·ω_n) = 0.85.
+constexpr double kAttitudeGain = 50.0, kRateGain = 12.0;
+// The share of the acceleration limits the velocity loop's integral may take.
+constexpr double kIntegralShare = 0.5;
 
 }  // namespace
 
@@ -78,11 +85,26 @@ std::array<double, 4> QuadrotorPilot::Control(const FollowedState& state, double
   Eigen::Vector3d v_des = speed * dir + 1.5 * (target - q);
   if (v_des.norm() > speed + 1.5) v_des *= (speed + 1.5) / v_des.norm();
   const Eigen::Vector3d ev = v_des - v;
-  integral_ += ev * dt;
-  Eigen::Vector3d a_des = 4.0 * ev + 1.0 * integral_;
+  Eigen::Vector3d a_des = 4.0 * ev + integral_;
   // Tilt at most ~17° for manoeuvres and keep a vertical margin under full thrust.
-  a_des.head<2>() *= std::min(1.0, 0.3 * gravity_ / std::max(1e-9, a_des.head<2>().norm()));
+  const double a_horizontal_max = 0.3 * gravity_;
+  const bool tilt_limited = a_des.head<2>().norm() > a_horizontal_max;
+  const bool thrust_limited = a_des.z() < -0.5 * gravity_ || a_des.z() > 0.3 * gravity_;
+  a_des.head<2>() *= std::min(1.0, a_horizontal_max / std::max(1e-9, a_des.head<2>().norm()));
   a_des.z() = std::clamp(a_des.z(), -0.5 * gravity_, 0.3 * gravity_);
+  // The integral takes out steady errors (drag, a thrust model off the air's
+  // density, a tilt the estimate does not know). It integrates only while its
+  // axis is not saturated, and at most to the acceleration it may ask for:
+  // integrating on through a saturated turn wound it to ±10 m/s² on Mars, ten
+  // times what the tilt limit gives, and the pilot weaved ±7 m about its lanes
+  // ever after (conditional integration, Åström & Hägglund, PID Controllers, 1995, §3.5).
+  if (!tilt_limited) {
+    integral_.head<2>() += ev.head<2>() * dt;
+    if (integral_.head<2>().norm() > kIntegralShare * a_horizontal_max)
+      integral_.head<2>() *= kIntegralShare * a_horizontal_max / integral_.head<2>().norm();
+  }
+  if (!thrust_limited) integral_.z() = std::clamp(integral_.z() + ev.z() * dt, -kIntegralShare * 0.3 * gravity_,
+                                                  kIntegralShare * 0.3 * gravity_);
   const Eigen::Vector3d F =
       p.mass_kg * (a_des + Eigen::Vector3d(0, 0, gravity_)) + 0.5 * rotors_.rho_kgpm3 * p.drag_area_m2 * v.norm() * v;
   // Attitude from the thrust direction and heading (geometric control).
@@ -95,11 +117,28 @@ std::array<double, 4> QuadrotorPilot::Control(const FollowedState& state, double
   const Eigen::Vector3d e_R(E(2, 1), E(0, 2), E(1, 0));
   const Eigen::Vector3d w_F = R.transpose() * state.w_WB_W;
   const Eigen::Vector3d J = p.inertia_kgm2;
-  Eigen::Vector3d tau = J.cwiseProduct(-50.0 * e_R - 12.0 * w_F) + w_F.cross(J.cwiseProduct(w_F));
-  // Yaw has the least authority (rotor drag torque): cap it so it never starves roll and pitch.
+  const Eigen::Vector3d gyroscopic = w_F.cross(J.cwiseProduct(w_F));
+  Eigen::Vector3d tau = J.cwiseProduct(-kAttitudeGain * e_R - kRateGain * w_F) + gyroscopic;
+  // Yaw has the least authority (rotor drag torque): cap it so it never starves
+  // roll and pitch, and turn at a rate the cap can stop (YawRateCommand).
   const double yaw_cap = 0.1 * thrust * rotors_.torque_per_thrust_m();
-  tau.z() = std::clamp(tau.z(), -yaw_cap, yaw_cap);
+  const double yaw_rate = YawRateCommand(R, yaw_cap / J.z());
+  tau.z() = std::clamp(J.z() * kRateGain * (yaw_rate - w_F.z()) + gyroscopic.z(), -yaw_cap, yaw_cap);
   return Mix(thrust, tau);
+}
+
+/// The yaw rate to turn at toward the held heading. Under the yaw torque's cap
+/// a PD loop would build up more rate than the cap can take out again and
+/// overshoot (a 90° turn swung 60° past its heading). So the rate is limited to
+/// what the cap's angular acceleration α stops within the remaining error e,
+/// √(2·(α/2)·|e|) (half of α kept for the rate loop): a turn that ends on its
+/// heading. A spin would rotate the accelerometers' bias, which the levelled
+/// attitude hides only while the heading stays (b/g, docs/sensors.md), into an
+/// error that free inertial navigation integrates twice.
+double QuadrotorPilot::YawRateCommand(const Eigen::Matrix3d& R_WF, double max_yaw_accel) const {
+  const double e = std::remainder(*heading_ - HeadingEnu(R_WF.col(0)), 2.0 * core::kPi);
+  const double linear = kAttitudeGain / kRateGain * e;  // the PD loop's rate, ω_n²/(2ζω_n)·e
+  return std::copysign(std::min(std::abs(linear), std::sqrt(max_yaw_accel * std::abs(e))), e);
 }
 
 /// Rotor speeds for the collective thrust and body torques: solve

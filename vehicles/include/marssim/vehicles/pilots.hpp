@@ -55,6 +55,7 @@ class QuadrotorPilot {
 
  private:
   std::array<double, 4> Mix(double thrust, const Eigen::Vector3d& tau) const;
+  double YawRateCommand(const Eigen::Matrix3d& R_WF, double max_yaw_accel) const;
 
   QuadrotorParams params_;
   RotorModel rotors_;

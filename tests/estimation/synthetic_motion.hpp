@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <utility>
 
 #include "marssim/core/gravity.hpp"
 #include "marssim/core/random.hpp"
@@ -80,5 +81,24 @@ struct NoisyImu {
     return in;
   }
 };
+
+/// Attitude error ψ (C_true = C_estimate·exp(ψ)) as a rotation vector in U.
+inline Eigen::Vector3d AttitudeError(const Eigen::Matrix3d& R_true, const Eigen::Quaterniond& q_est) {
+  const Eigen::AngleAxisd a(q_est.toRotationMatrix().transpose() * R_true);
+  return a.angle() * a.axis();
+}
+
+/// The mean rate and specific force of the IMU over the first second of `m`,
+/// in which the vehicle stands still (the levelling window), at 200 Hz.
+inline std::pair<Eigen::Vector3d, Eigen::Vector3d> LevellingSecond(NoisyImu& imu, const Motion& m, const core::LocalGravity& g,
+                                                            double tau) {
+  Eigen::Vector3d w_mean = Eigen::Vector3d::Zero(), f_mean = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 200; ++k) {
+    const ImuIncrement raw = imu.Corrupt(IdealIncrement(m, g, k * tau, tau, 1));
+    w_mean += raw.dtheta_rad / tau / 200.0;
+    f_mean += raw.dv_mps / tau / 200.0;
+  }
+  return {w_mean, f_mean};
+}
 
 }  // namespace marssim::estimation::testing

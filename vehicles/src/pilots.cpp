@@ -133,7 +133,7 @@ std::array<double, 4> QuadrotorPilot::Control(const FollowedState& state, double
 /// what the cap's angular acceleration α stops within the remaining error e,
 /// √(2·(α/2)·|e|) (half of α kept for the rate loop): a turn that ends on its
 /// heading. A spin would rotate the accelerometers' bias, which the levelled
-/// attitude hides only while the heading stays (b/g, docs/sensors.md), into an
+/// attitude hides only while the heading stays (b/g, docs/scene-format.md), into an
 /// error that free inertial navigation integrates twice.
 double QuadrotorPilot::YawRateCommand(const Eigen::Matrix3d& R_WF, double max_yaw_accel) const {
   const double e = std::remainder(*heading_ - HeadingEnu(R_WF.col(0)), 2.0 * core::kPi);

@@ -1,9 +1,14 @@
 # The default scene: a UGV and a Mars-capable quadrotor map a generated crater
 # field on the Jezero crater floor (Mars 2000 equirectangular map coordinates,
-# IAU_2015:49910, millions of metres). The UGV aligns 5 s, then drives on its
-# own estimate (IMU, barometer, wheel encoders); the quadrotor, which starts in
-# the air and has no horizontal aid before laser SLAM, flies on truth and does
-# not navigate. Every key is in docs/scene-format.md.
+# IAU_2015:49910, millions of metres), each running the whole on-board stack:
+# it aligns 5 s on the ground, then navigates by IMU, barometer and (the UGV)
+# wheel encoders, aided by laser SLAM against its own map and by fixes in an
+# orbital prior map (a HiRISE-class DTM: 1 m posts, 0.1 m vertical noise,
+# derived from the terrain). The UGV drives on its estimate. The quadrotor
+# flies, and places its clouds and maps, on truth: its filter does not yet
+# hold the tilt its accelerometer bias leaves through a climb and a turn
+# (README, "The UAV survey"), and guided by that estimate it would wander off
+# in a longer run. Every key is in docs/scene-format.md.
 name: mars_crater_field
 planet: mars
 seed: 42
@@ -23,6 +28,7 @@ terrain:
       rock_area_fraction: 0.08
       roughness_rms_m: 0.04
       roughness_max_wavelength_m: 40
+prior: {post_m: 1.0, vertical_sigma_m: 0.1}
 vehicles:
   - name: ugv
     kind: ugv
@@ -31,7 +37,7 @@ vehicles:
     clock: {drift_ppm: 20, offset_s: 1.5}    # free-running: no PPS on Mars
     physics: {preset: jaguar4x4, payload_kg: 5}
     wheel_encoders: {}
-    navigation: {alignment_s: 5}   # steered by its own estimate (closed loop) after a 5 s alignment
+    navigation: {alignment_s: 5, laser_odometry: {}, prior_matching: {}}   # steered by its own estimate after a 5 s alignment
     mission:                     # 0.5 m/s east, then north; it starts on clear ground (the lane 1 m north crosses rocks)
       - {east_north_m: [4598850.0, 1089549.0], hold_s: 5}
       - {east_north_m: [4598856.0, 1089549.0], speed_mps: 0.5}
@@ -48,8 +54,10 @@ vehicles:
     barometer: {rate_hz: 10}
     clock: {drift_ppm: 20, offset_s: 1.5}    # free-running: no PPS on Mars
     physics: {preset: mars_quad}
-    mission:                     # 10 m above ground, 2 m/s
-      - {east_north_m: [4598840.0, 1089560.0], agl_m: 10.0}
+    navigation: {alignment_s: 5, guidance: truth, map_poses: truth, laser_odometry: {}, prior_matching: {}}
+    mission:                     # on its feet 6 s, then up to 10 m above ground and east at 2 m/s
+      - {east_north_m: [4598840.0, 1089560.0], hold_s: 6}
+      - {east_north_m: [4598840.0, 1089560.0], agl_m: 10.0, speed_mps: 2.0}
       - {east_north_m: [4598880.0, 1089560.0], agl_m: 10.0, speed_mps: 2.0}
     lasers:
       - name: utm_vertical

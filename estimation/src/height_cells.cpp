@@ -14,7 +14,7 @@ double HeightCell::variance_z() const {
 HeightCells::HeightCells(double north0_m, double east0_m, double spacing_m)
     : north0_m_(north0_m), east0_m_(east0_m), spacing_m_(spacing_m) {}
 
-void HeightCells::Add(const std::vector<Eigen::Vector3d>& points_N) {
+void HeightCells::Add(const std::vector<Eigen::Vector3d>& points_N, double time_s) {
   for (const Eigen::Vector3d& q : points_N) {
     const int i = static_cast<int>(std::lround((q.y() - east0_m_) / spacing_m_));
     const int j = static_cast<int>(std::lround((q.x() - north0_m_) / spacing_m_));
@@ -22,6 +22,7 @@ void HeightCells::Add(const std::vector<Eigen::Vector3d>& points_N) {
     ++c.count;
     c.sum += q;
     c.sum_z2 += q.z() * q.z();
+    c.sum_time_s += time_s;
   }
 }
 

@@ -99,11 +99,12 @@ namespace {
 
 /// A registration's measured body pose in a frame F (K, or N itself), X_FB,
 /// in the combinations z = basisᵀ·δ about c; `anchored`: F is the map's frame
-/// K, whose own error ζ the measurement sees with the opposite sign.
+/// K, whose own error ζ the measurement sees with the opposite sign;
+/// `velocity_sensitivity`, ∂δ/∂δv, as PriorRegistration's.
 double PoseRegistration(NavigationFilter& f, const ImuMounting& m, const Eigen::Isometry3d& X_FB_measured,
                         const Eigen::Isometry3d& X_FN, const Eigen::Vector3d& c,
                         const Eigen::Matrix<double, 6, Eigen::Dynamic>& basis, const Eigen::MatrixXd& covariance,
-                        double gate, bool anchored) {
+                        double gate, bool anchored, const Eigen::Matrix<double, 6, 3>& velocity_sensitivity) {
   using Matrix6 = Eigen::Matrix<double, 6, 6>;
   const Eigen::Isometry3d X_FB = X_FN * BodyPose(f, m);
   // The measured pose's left difference from the predicted one, in F about
@@ -123,6 +124,7 @@ double PoseRegistration(NavigationFilter& f, const ImuMounting& m, const Eigen::
   Matrix H = Jacobian(static_cast<int>(basis.cols()));
   H.middleCols<3>(F::kPosition) = H_pose.leftCols<3>();
   H.middleCols<3>(F::kAttitude) = H_pose.rightCols<3>();
+  H.middleCols<3>(F::kVelocity) = basis.transpose() * velocity_sensitivity;
   const Eigen::MatrixXd H_anchor = anchored ? Eigen::MatrixXd(-H_pose) : Eigen::MatrixXd::Zero(basis.cols(), 6);
   return f.UpdateInvariant(basis.transpose() * delta, H, H_anchor, covariance, gate);
 }
@@ -132,13 +134,13 @@ double PoseRegistration(NavigationFilter& f, const ImuMounting& m, const Eigen::
 double MapRegistration(NavigationFilter& f, const ImuMounting& m, const Eigen::Isometry3d& X_KB_measured,
                        const Eigen::Vector3d& c, const Eigen::Matrix<double, 6, Eigen::Dynamic>& basis,
                        const Eigen::MatrixXd& covariance, double gate) {
-  return PoseRegistration(f, m, X_KB_measured, f.X_NK().inverse(), c, basis, covariance, gate, true);
+  return PoseRegistration(f, m, X_KB_measured, f.X_NK().inverse(), c, basis, covariance, gate, true, Eigen::Matrix<double, 6, 3>::Zero());
 }
 
 double PriorRegistration(NavigationFilter& f, const ImuMounting& m, const Eigen::Isometry3d& X_NB_measured,
                          const Eigen::Vector3d& c, const Eigen::Matrix<double, 6, Eigen::Dynamic>& basis,
-                         const Eigen::MatrixXd& covariance, double gate) {
-  return PoseRegistration(f, m, X_NB_measured, Eigen::Isometry3d::Identity(), c, basis, covariance, gate, false);
+                         const Eigen::MatrixXd& covariance, double gate, const Eigen::Matrix<double, 6, 3>& velocity_sensitivity) {
+  return PoseRegistration(f, m, X_NB_measured, Eigen::Isometry3d::Identity(), c, basis, covariance, gate, false, velocity_sensitivity);
 }
 
 }  // namespace marssim::estimation

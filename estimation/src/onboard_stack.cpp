@@ -110,8 +110,9 @@ void OnboardStack::FusePrior(PriorFix& fix) {
   const ImuMounting mounting = config_.mounting;
   const double gate = core::ChiSquareQuantile(config_.prior_matching->gate_probability, static_cast<int>(fix.basis.cols()));
   const auto nis = std::make_shared<double>(std::numeric_limits<double>::quiet_NaN());
-  const bool on_time = fusion_->Measure(fix.stamp, [=, X = fix.X_NB_measured, c = fix.center, B = fix.basis, C = fix.covariance](NavigationFilter& f) {
-    *nis = PriorRegistration(f, mounting, X, c, B, C, gate);
+  const bool on_time = fusion_->Measure(fix.stamp, [=, X = fix.X_NB_measured, c = fix.center, B = fix.basis, C = fix.covariance,
+                                                     S = fix.velocity_sensitivity](NavigationFilter& f) {
+    *nis = PriorRegistration(f, mounting, X, c, B, C, gate, S);
   });
   fix.nis = *nis;
   fix.fused = on_time && *nis <= gate;

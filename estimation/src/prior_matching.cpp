@@ -49,7 +49,7 @@ std::optional<PriorFix> PriorMatcher::AddScan(const PlacedScan& scan, const std:
   if (!window_start_) window_start_ = scan.stamp;
   middles_.emplace_back(scan.mid_stamp, scan.X_NB_mid);
   // The local elevation model: the points' mean in each cell about a prior post.
-  cells_.Add(scan.placed->points_A);
+  cells_.Add(scan.placed->points_A, core::ToSeconds(scan.mid_stamp - *window_start_));
   return std::nullopt;
 }
 
@@ -91,9 +91,12 @@ PriorFix PriorMatcher::Match(double position_sigma_m) const {
   fix.X_NB_placed = X_NB;
   fix.basis.resize(6, 0);
   std::vector<Eigen::Vector3d> heights;
+  std::vector<double> ages_s;  // when each was seen, from the fix's stamp
+  const double stamp_s = core::ToSeconds(stamp - *window_start_);
   double mean_variance = 0.0;  // of the cells' mean heights: their points' spread over their count
   for (const auto& [index, c] : cells_.Sorted(config_.min_points_per_cell)) {
     heights.push_back(c->mean());
+    ages_s.push_back(c->mean_time_s() - stamp_s);
     mean_variance += c->variance_z() / c->count;
   }
   fix.cells = static_cast<int>(heights.size());
@@ -144,6 +147,8 @@ PriorFix PriorMatcher::Match(double position_sigma_m) const {
   // accelerometer bias otherwise hides until the vehicle turns: b/g).
   fix.basis = fix.registration.basis;
   fix.covariance = fix.registration.covariance;
+  fix.velocity_sensitivity =
+      VelocitySensitivity(heights, ages_s, shift, local, posts, fix.center, registration, fix.registration);
   // The product's own georeferencing, which no match removes: σ_h² on north
   // and east, σ_d² on down, along the fused combinations.
   Eigen::Matrix<double, 6, 6> product = Eigen::Matrix<double, 6, 6>::Zero();
@@ -151,6 +156,55 @@ PriorFix PriorMatcher::Match(double position_sigma_m) const {
       std::pow(config_.datum_sigma_m, 2);
   fix.covariance += fix.basis.transpose() * product * fix.basis;
   return fix;
+}
+
+Eigen::Matrix<double, 6, 3> PriorMatcher::VelocitySensitivity(
+    const std::vector<Eigen::Vector3d>& heights, const std::vector<double>& ages_s, const Eigen::Vector3d& shift,
+    const ElevationPrior& local, const std::vector<Eigen::Vector3d>& posts, const Eigen::Vector3d& center,
+    const RegistrationConfig& registration, const Registration& registered) const {
+  Eigen::Matrix<double, 6, 3> sensitivity = Eigen::Matrix<double, 6, 3>::Zero();
+  double oldest_s = 0.0;
+  for (double a : ages_s) oldest_s = std::max(oldest_s, std::abs(a));
+  if (oldest_s <= 0.0) return sensitivity;
+  // The probe drifts the model by kProbeM at the window's ends: well above the
+  // registration's convergence (1e-4 m), well inside its linear range.
+  constexpr double kProbeM = 0.05;
+  const double probe_mps = kProbeM / oldest_s;
+  // The response is one Gauss–Newton step from the registered posts, the
+  // linearisation the fix's covariance comes from: a full registration of a
+  // weakly constrained model may settle elsewhere and give no derivative.
+  std::vector<Eigen::Vector3d> registered_posts;
+  registered_posts.reserve(posts.size());
+  for (const Eigen::Vector3d& p : posts) registered_posts.push_back(registered.correction * p);
+  RegistrationConfig one_step = registration;
+  one_step.max_iterations = 1;
+  const PriorSurface surface(local);
+  const Registration::Vector6 rest = RegisterSweep(surface, registered_posts, center, one_step).delta;
+  const double s = prior_->spacing_m;
+  // The local model's upward slope along north (axis 0) or east (1) at q: a
+  // surface moved by d along it is lower there by slope·d, deeper in z (down).
+  auto slope = [&](const Eigen::Vector3d& q, int axis) {
+    Eigen::Vector2d step = Eigen::Vector2d::Zero();
+    step[axis] = s;
+    const Eigen::Vector2d at = (q + shift).head<2>();
+    const std::optional<double> ahead = surface.HeightAt(at.x() + step.x(), at.y() + step.y());
+    const std::optional<double> behind = surface.HeightAt(at.x() - step.x(), at.y() - step.y());
+    const std::optional<double> here = surface.HeightAt(at.x(), at.y());
+    if (ahead && behind) return (*ahead - *behind) / (2.0 * s);
+    if (here && (ahead || behind)) return ahead ? (*ahead - *here) / s : (*here - *behind) / s;
+    return 0.0;
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    std::vector<Eigen::Vector3d> drifted = heights;
+    for (std::size_t i = 0; i < heights.size(); ++i) {
+      const double d = probe_mps * ages_s[i];  // the drift of what was seen then, along the axis
+      drifted[i].z() += axis == 2 ? d : slope(heights[i], axis) * d;
+    }
+    const ElevationPrior moved = LocalModel(drifted, shift, local.vertical_sigma_m);
+    const Registration r = RegisterSweep(PriorSurface(moved), registered_posts, center, one_step);
+    sensitivity.col(axis) = (r.delta - rest) / probe_mps;
+  }
+  return sensitivity;
 }
 
 ElevationPrior PriorMatcher::LocalModel(const std::vector<Eigen::Vector3d>& heights, const Eigen::Vector3d& shift,

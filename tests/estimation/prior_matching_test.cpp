@@ -73,6 +73,40 @@ PriorFix Match(PriorMatcher& m, const std::vector<PlacedScan>& scans, double sig
   return fix.value_or(PriorFix{});
 }
 
+/// A vertical scanner's swath: a body 10 m above O's ground flying north at
+/// 2 m/s, one line across its track (east ±25 m) per scan over 4 s, its
+/// middle at north 0. The points are placed drifting by `drift_mps` per second
+/// from the middle, as a velocity error of the placing pose makes them.
+std::vector<PlacedScan> Swath(const Eigen::Vector3d& drift_mps) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  std::vector<PlacedScan> scans(161);
+  for (int k = 0; k < 161; ++k) {
+    PlacedScan& s = scans[k];
+    s.stamp = k * kScan;
+    s.mid_stamp = s.stamp + kScan / 2;
+    const double tau = core::ToSeconds(s.mid_stamp) - 2.0 - 0.0125;  // from the window's middle scan
+    s.X_NB_mid = Eigen::Isometry3d::Identity();
+    s.X_NB_mid.translation() = Eigen::Vector3d(2.0 * tau, 0.0, -10.0) + drift_mps * tau;
+    s.placed = PlacedPoints{};
+    for (double e = -25.0; e <= 25.0; e += 0.05) {
+      const Eigen::Vector3d q(2.0 * tau, e, -Relief(2.0 * tau, e) + noise(rng));
+      s.placed->points_A.push_back(q + drift_mps * tau);
+    }
+  }
+  return scans;
+}
+
+/// δ of X_measured about c against the truth X (as estimation::PriorRegistration's residual).
+Eigen::Matrix<double, 6, 1> Delta(const Eigen::Isometry3d& X_measured, const Eigen::Isometry3d& X, const Eigen::Vector3d& c) {
+  const Eigen::Isometry3d D = X_measured * X.inverse();
+  const Eigen::AngleAxisd a(D.linear());
+  const Eigen::Vector3d phi = a.angle() * a.axis();
+  Eigen::Matrix<double, 6, 1> delta;
+  delta << D.translation() + phi.cross(c), phi;
+  return delta;
+}
+
 PriorMatchingConfig Config() {
   PriorMatchingConfig c;
   c.window_s = 2.0;
@@ -110,6 +144,36 @@ TEST(PriorMatcher, AFlatPriorFixesTheHeightAndTiltAndNothingElse) {
   EXPECT_NEAR(fix.X_NB_measured.translation().z(), 0.0, 0.01);
   const Eigen::Matrix3d R = fix.X_NB_measured.linear();
   EXPECT_NEAR(std::acos(std::min(1.0, R(2, 2))) * 180.0 / M_PI, 0.0, 0.02);
+}
+
+// A line scanner's swath is drawn by the motion: a vertical drift of the
+// placing pose over the window reads as a slope along the track (δv/v, here
+// 2.9°) and a shift along it. The fix's velocity sensitivity predicts what a
+// drift along any axis does to it, so the filter can tell a velocity error from a tilt.
+TEST(PriorMatcher, TheVelocitySensitivityPredictsWhatADriftOverTheWindowDoesToTheFix) {
+  PriorMatchingConfig config = Config();
+  config.window_s = 4.0;
+  const auto fix_for = [&](const Eigen::Vector3d& drift) {
+    PriorMatcher m(config, Prior(Relief));
+    return Match(m, Swath(drift), 1.0);
+  };
+  Eigen::Isometry3d X_true = Eigen::Isometry3d::Identity();  // at the window's middle scan
+  X_true.translation() = Eigen::Vector3d(0.0, 0.0, -10.0);
+  const PriorFix still = fix_for(Eigen::Vector3d::Zero());
+  ASSERT_EQ(still.basis.cols(), 6) << still.status;
+  EXPECT_LT(Delta(still.X_NB_measured, X_true, still.center).norm(), 0.03);
+  for (int axis = 0; axis < 3; ++axis) {
+    const Eigen::Vector3d drift = 0.1 * Eigen::Vector3d::Unit(axis);
+    const PriorFix fix = fix_for(drift);
+    ASSERT_EQ(fix.basis.cols(), 6) << fix.status;
+    // The placed points drift by u·τ when the velocity error is ξ_v = −u.
+    const Eigen::VectorXd seen = fix.basis.transpose() * Delta(fix.X_NB_measured, X_true, fix.center);
+    const Eigen::VectorXd predicted = fix.basis.transpose() * (fix.velocity_sensitivity * -drift);
+    const Eigen::VectorXd sigma = fix.covariance.diagonal().cwiseSqrt();
+    if (axis == 2) EXPECT_GT(seen.cwiseQuotient(sigma).cwiseAbs().maxCoeff(), 8.0) << "a vertical drift is plain to see";
+    EXPECT_LT((seen - predicted).cwiseQuotient(sigma).cwiseAbs().maxCoeff(), 1.0)
+        << "axis " << axis << "\nseen " << seen.transpose() << "\npredicted " << predicted.transpose() << "\nsigma " << sigma.transpose();
+  }
 }
 
 }  // namespace marssim::estimation

@@ -24,6 +24,12 @@ TEST(MarsDefaultScene, RunsAndWritesEveryOutput) {
                         "frames/frame_0002_t00020.000.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / ("out/" + std::string(f)))) << f;
   }
+  // Both on-board stacks ran laser SLAM and matched the prior: a header and at
+  // least one sweep or window each.
+  for (const char* f : {"estimates/ugv_sweeps.csv", "estimates/uav_sweeps.csv", "estimates/ugv_prior.csv", "estimates/uav_prior.csv"}) {
+    const std::string text = marssim::testing::ReadFile(dir / ("out/" + std::string(f)));
+    EXPECT_GE(std::count(text.begin(), text.end(), '\n'), 2) << f;
+  }
   const auto s = nlohmann::ordered_json::parse(marssim::testing::ReadFile(dir / "out/summary.json"));  // in file order
   EXPECT_EQ(s["planet"], "mars");
   EXPECT_TRUE(s["faults"].empty());

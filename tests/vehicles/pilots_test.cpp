@@ -104,7 +104,9 @@ TEST(QuadrotorPilot, ClimbsWhenToldItIsBelowItsTarget) {
 }
 
 // On its feet with a first leg straight up: holding at the start (an INS
-// aligning) it stays on the ground; without the hold it climbs.
+// aligning) it stays on the ground with its rotors stopped, wherever the
+// estimate it is given puts it (hover thrust steered by an estimate still
+// aligning tipped it over on sloping ground); without the hold it climbs.
 TEST(QuadrotorPilot, HoldingAtTheStartItStaysWhereItStarts) {
   Flat f;
   VehicleSpec s;
@@ -119,7 +121,10 @@ TEST(QuadrotorPilot, HoldingAtTheStartItStaysWhereItStarts) {
     QuadrotorPilot pilot(f.surface, s, g, rho);
     const double thrust = sum(pilot.Control(EastFacingAt(0, 0, on_feet), 0.002));
     if (hold_s > 0.0) {
-      EXPECT_LE(thrust, 4.0 * hover) << "holding at the start, it must not climb";
+      EXPECT_EQ(thrust, 0.0) << "holding at the start, its rotors stay stopped";
+      FollowedState off = EastFacingAt(0.4, -0.3, on_feet);
+      off.X_WB.linear() = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()).toRotationMatrix() * off.X_WB.linear();
+      for (const double w : pilot.Control(off, 0.002)) EXPECT_EQ(w, 0.0);
     } else {
       EXPECT_GT(thrust, 4.0 * hover * 1.01) << "no hold: it climbs the first leg";
     }

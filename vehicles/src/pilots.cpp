@@ -58,7 +58,8 @@ UgvCommand UgvPilot::Control(const FollowedState& state, double dt) {
 
 QuadrotorPilot::QuadrotorPilot(const TerrainSurface& ground, const VehicleSpec& spec, double gravity, double rho)
     : params_(std::get<QuadrotorParams>(spec.params)), rotors_{params_, rho}, progress_(ground, spec),
-      gravity_(gravity) {}
+      gravity_(gravity),
+      starts_on_feet_(!StartsAirborne(spec)) {}
 
 std::array<double, 4> QuadrotorPilot::Control(const FollowedState& state, double dt) {
   const QuadrotorParams& p = params_;
@@ -68,6 +69,10 @@ std::array<double, 4> QuadrotorPilot::Control(const FollowedState& state, double
   const Path& path = progress_.path();
   double s;
   double speed = progress_.Advance(q, dt, kQuadArriveM, &s);
+  // On its feet before the first leg the rotors stay stopped, as a real
+  // vehicle's do while it aligns: hover thrust on the ground, steered by a
+  // position and tilt still being aligned, tipped it over on sloping ground.
+  if (starts_on_feet_ && progress_.holding_at_start()) return Mix(0.0, Eigen::Vector3d::Zero());
   const std::size_t leg = progress_.current_segment();
   const Eigen::Vector3d a = path.point(leg), b = path.point(leg + 1);
   const Eigen::Vector3d dir = (b - a).norm() > 1e-6 ? Eigen::Vector3d((b - a).normalized()) : Eigen::Vector3d::Zero();

@@ -18,7 +18,9 @@ struct HeightCell {
   int count = 0;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();  // of the points, in N
   double sum_z2 = 0.0;
+  double sum_time_s = 0.0;  // of the times its points were added at (HeightCells::Add)
   Eigen::Vector3d mean() const { return sum / count; }
+  double mean_time_s() const { return sum_time_s / count; }
   /// The spread of the points' z about their mean (population variance) [m²].
   double variance_z() const;
 };
@@ -32,7 +34,9 @@ class HeightCells {
  public:
   HeightCells(double north0_m, double east0_m, double spacing_m);
 
-  void Add(const std::vector<Eigen::Vector3d>& points_N);
+  /// Points seen at `time_s` (on any time axis the caller keeps; prior
+  /// matching uses it to know when each cell was seen).
+  void Add(const std::vector<Eigen::Vector3d>& points_N, double time_s = 0.0);
   void clear() { cells_.clear(); }
   std::size_t size() const { return cells_.size(); }
 

@@ -57,8 +57,11 @@ double MapRegistration(NavigationFilter& f, const ImuMounting& m, const Eigen::I
 /// A registration against an orbital prior map, which lies in N itself: the
 /// body pose X_NB measured in the combinations z = basisᵀ·δ about `center_N`,
 /// as MapRegistration but absolute (the map's anchor plays no part).
+/// `velocity_sensitivity` (∂δ/∂δv, 6 × 3): how the measured δ moves with the
+/// filter's velocity error, when the registered points were placed over a
+/// window on poses that drift with it (PriorFix::velocity_sensitivity).
 double PriorRegistration(NavigationFilter& f, const ImuMounting& m, const Eigen::Isometry3d& X_NB_measured,
                          const Eigen::Vector3d& center_N, const Eigen::Matrix<double, 6, Eigen::Dynamic>& basis,
-                         const Eigen::MatrixXd& covariance, double gate);
+                         const Eigen::MatrixXd& covariance, double gate, const Eigen::Matrix<double, 6, 3>& velocity_sensitivity);
 
 }  // namespace marssim::estimation

@@ -65,6 +65,13 @@ struct PriorFix {
   Eigen::Isometry3d X_NB_measured = Eigen::Isometry3d::Identity();
   Eigen::Matrix<double, 6, Eigen::Dynamic> basis;
   Eigen::MatrixXd covariance;
+  /// ∂δ/∂δv (6 × 3): the window's points were placed on poses whose error
+  /// drifts with the filter's velocity error δv, a point seen τ from `stamp`
+  /// by δv·τ more than the pose there, and the registration reads that drift
+  /// as part of δ: a vertical drift over a line scanner's swath as a slope
+  /// along it (δv/v) and a shift along it. Found by registering the model
+  /// drifted by a probe velocity along each axis of N.
+  Eigen::Matrix<double, 6, 3> velocity_sensitivity = Eigen::Matrix<double, 6, 3>::Zero();
   double nis = std::numeric_limits<double>::quiet_NaN();  // as SweepFix's
   bool fused = false;
   /// "no prior under the window", "too few heights (N)", or the registration's status.
@@ -90,6 +97,12 @@ class PriorMatcher {
   /// The local heights, shifted, as an elevation grid on the prior's posts;
   /// `height_sigma_m`: the RMS over the cells of their mean's σ.
   ElevationPrior LocalModel(const std::vector<Eigen::Vector3d>& heights, const Eigen::Vector3d& shift, double height_sigma_m) const;
+  /// PriorFix::velocity_sensitivity: each height seen `ages_s` from the fix's
+  /// stamp, the posts registered about `center` as the fix was (`registered`).
+  Eigen::Matrix<double, 6, 3> VelocitySensitivity(const std::vector<Eigen::Vector3d>& heights, const std::vector<double>& ages_s,
+                                                  const Eigen::Vector3d& shift, const ElevationPrior& local,
+                                                  const std::vector<Eigen::Vector3d>& posts, const Eigen::Vector3d& center,
+                                                  const RegistrationConfig& registration, const Registration& registered) const;
 
   PriorMatchingConfig config_;
   std::shared_ptr<const ElevationPrior> prior_;

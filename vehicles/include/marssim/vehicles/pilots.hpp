@@ -63,6 +63,7 @@ class QuadrotorPilot {
   double gravity_;
   std::optional<double> heading_;  // ENU, from east counter-clockwise; the start heading until the first leg
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
+  bool starts_on_feet_;  // it waits out its start hold on the ground, rotors stopped
 };
 
 }  // namespace marssim::vehicles

@@ -148,7 +148,7 @@ PriorFix PriorMatcher::Match(double position_sigma_m) const {
   fix.basis = fix.registration.basis;
   fix.covariance = fix.registration.covariance;
   fix.velocity_sensitivity =
-      VelocitySensitivity(heights, ages_s, shift, local, posts, fix.center, registration, fix.registration);
+      VelocitySensitivity(heights, ages_s, shift, local, local_surface, posts, fix.center, registration, fix.registration);
   // The product's own georeferencing, which no match removes: σ_h² on north
   // and east, σ_d² on down, along the fused combinations.
   Eigen::Matrix<double, 6, 6> product = Eigen::Matrix<double, 6, 6>::Zero();
@@ -160,7 +160,8 @@ PriorFix PriorMatcher::Match(double position_sigma_m) const {
 
 Eigen::Matrix<double, 6, 3> PriorMatcher::VelocitySensitivity(
     const std::vector<Eigen::Vector3d>& heights, const std::vector<double>& ages_s, const Eigen::Vector3d& shift,
-    const ElevationPrior& local, const std::vector<Eigen::Vector3d>& posts, const Eigen::Vector3d& center,
+    const ElevationPrior& local, const PriorSurface& surface, const std::vector<Eigen::Vector3d>& posts,
+    const Eigen::Vector3d& center,
     const RegistrationConfig& registration, const Registration& registered) const {
   Eigen::Matrix<double, 6, 3> sensitivity = Eigen::Matrix<double, 6, 3>::Zero();
   double oldest_s = 0.0;
@@ -178,7 +179,6 @@ Eigen::Matrix<double, 6, 3> PriorMatcher::VelocitySensitivity(
   for (const Eigen::Vector3d& p : posts) registered_posts.push_back(registered.correction * p);
   RegistrationConfig one_step = registration;
   one_step.max_iterations = 1;
-  const PriorSurface surface(local);
   const Registration::Vector6 rest = RegisterSweep(surface, registered_posts, center, one_step).delta;
   const double s = prior_->spacing_m;
   // The local model's upward slope along north (axis 0) or east (1) at q: a
@@ -189,10 +189,11 @@ Eigen::Matrix<double, 6, 3> PriorMatcher::VelocitySensitivity(
     const Eigen::Vector2d at = (q + shift).head<2>();
     const std::optional<double> ahead = surface.HeightAt(at.x() + step.x(), at.y() + step.y());
     const std::optional<double> behind = surface.HeightAt(at.x() - step.x(), at.y() - step.y());
-    const std::optional<double> here = surface.HeightAt(at.x(), at.y());
     if (ahead && behind) return (*ahead - *behind) / (2.0 * s);
-    if (here && (ahead || behind)) return ahead ? (*ahead - *here) / s : (*here - *behind) / s;
-    return 0.0;
+    if (!ahead && !behind) return 0.0;
+    const std::optional<double> here = surface.HeightAt(at.x(), at.y());
+    if (!here) return 0.0;
+    return ahead ? (*ahead - *here) / s : (*here - *behind) / s;
   };
   for (int axis = 0; axis < 3; ++axis) {
     std::vector<Eigen::Vector3d> drifted = heights;

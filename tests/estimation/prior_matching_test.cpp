@@ -170,7 +170,9 @@ TEST(PriorMatcher, TheVelocitySensitivityPredictsWhatADriftOverTheWindowDoesToTh
     const Eigen::VectorXd seen = fix.basis.transpose() * Delta(fix.X_NB_measured, X_true, fix.center);
     const Eigen::VectorXd predicted = fix.basis.transpose() * (fix.velocity_sensitivity * -drift);
     const Eigen::VectorXd sigma = fix.covariance.diagonal().cwiseSqrt();
-    if (axis == 2) EXPECT_GT(seen.cwiseQuotient(sigma).cwiseAbs().maxCoeff(), 8.0) << "a vertical drift is plain to see";
+    if (axis == 2) {
+      EXPECT_GT(seen.cwiseQuotient(sigma).cwiseAbs().maxCoeff(), 8.0) << "a vertical drift is plain to see";
+    }
     EXPECT_LT((seen - predicted).cwiseQuotient(sigma).cwiseAbs().maxCoeff(), 1.0)
         << "axis " << axis << "\nseen " << seen.transpose() << "\npredicted " << predicted.transpose() << "\nsigma " << sigma.transpose();
   }

@@ -98,9 +98,10 @@ class PriorMatcher {
   /// `height_sigma_m`: the RMS over the cells of their mean's σ.
   ElevationPrior LocalModel(const std::vector<Eigen::Vector3d>& heights, const Eigen::Vector3d& shift, double height_sigma_m) const;
   /// PriorFix::velocity_sensitivity: each height seen `ages_s` from the fix's
-  /// stamp, the posts registered about `center` as the fix was (`registered`).
+  /// stamp, the posts registered about `center` onto `local` (its surface
+  /// `surface`) as the fix was (`registered`).
   Eigen::Matrix<double, 6, 3> VelocitySensitivity(const std::vector<Eigen::Vector3d>& heights, const std::vector<double>& ages_s,
-                                                  const Eigen::Vector3d& shift, const ElevationPrior& local,
+                                                  const Eigen::Vector3d& shift, const ElevationPrior& local, const PriorSurface& surface,
                                                   const std::vector<Eigen::Vector3d>& posts, const Eigen::Vector3d& center,
                                                   const RegistrationConfig& registration, const Registration& registered) const;
 
